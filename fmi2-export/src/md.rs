@@ -1,0 +1,574 @@
+//! modelDescription.xml: drafting it from a model's variable table, and checking that the
+//! committed XML (the file that ships in the FMU) agrees with what the Rust model declares.
+//!
+//! The XML in `modelDescriptions/` is the source of truth of what an importer sees.
+//! [`check_model_description`] fails on any difference in value reference, name, type,
+//! causality, variability, start value, unit, display unit or description, on a variable
+//! present on one side only, on an incomplete `ModelStructure` (every output in `Outputs`,
+//! every output and calculated parameter in `InitialUnknowns`), on units used but not defined,
+//! on the capability flags the glue relies on, and on the log categories.
+//! [`draft_xml`] writes a complete file from the Rust table, for a new model or variable.
+
+use crate::instance::LOG_CATEGORIES;
+use crate::model::Model;
+use crate::variables::{Causality, Start, VarType, Variability, Variable};
+use serde::Deserialize;
+use std::collections::{BTreeSet, HashMap};
+use std::fmt::Write as _;
+
+/// Display units this project uses: (unit, display unit, factor), display = factor * value.
+pub const DISPLAY_UNITS: &[(&str, &str, f64)] = &[
+    ("rad", "deg", 57.295_779_513_082_32),
+    ("rad/s", "rpm", 9.549_296_585_513_72),
+    ("rad/s", "deg/s", 57.295_779_513_082_32),
+];
+
+/// SI base-unit exponents (kg, m, s, rad) and factor of the units this project uses.
+fn base_unit(unit: &str) -> Option<(&'static str, f64)> {
+    Some(match unit {
+        "m" => ("m=\"1\"", 1.0),
+        "kg" => ("kg=\"1\"", 1.0),
+        "s" => ("s=\"1\"", 1.0),
+        "rad" => ("rad=\"1\"", 1.0),
+        "rad/s" => ("s=\"-1\" rad=\"1\"", 1.0),
+        "rad/s2" => ("s=\"-2\" rad=\"1\"", 1.0),
+        "N" => ("kg=\"1\" m=\"1\" s=\"-2\"", 1.0),
+        "N.m" => ("kg=\"1\" m=\"2\" s=\"-2\"", 1.0),
+        "N.m/rad" => ("kg=\"1\" m=\"2\" s=\"-2\" rad=\"-1\"", 1.0),
+        "N.m.s/rad" => ("kg=\"1\" m=\"2\" s=\"-1\" rad=\"-1\"", 1.0),
+        "N.m/us" => ("kg=\"1\" m=\"2\" s=\"-3\"", 1e6),
+        "kg.m2" => ("kg=\"1\" m=\"2\"", 1.0),
+        "W" => ("kg=\"1\" m=\"2\" s=\"-3\"", 1.0),
+        "J" => ("kg=\"1\" m=\"2\" s=\"-2\"", 1.0),
+        "W/kg" => ("m=\"2\" s=\"-3\"", 1.0),
+        "J/kg" => ("m=\"2\" s=\"-2\"", 1.0),
+        "us" => ("s=\"1\"", 1e-6),
+        "Hz" => ("s=\"-1\"", 1.0),
+        "1/s" => ("s=\"-1\"", 1.0),
+        "1/us" => ("s=\"-1\"", 1e6),
+        "m/s" => ("m=\"1\" s=\"-1\"", 1.0),
+        "m/s2" => ("m=\"1\" s=\"-2\"", 1.0),
+        _ => return None,
+    })
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// The start value as the XML attribute text (Rust's shortest round-trip float format).
+pub fn start_text(start: &Start) -> Option<String> {
+    match start {
+        Start::None => None,
+        Start::Real(x) => Some(format!("{x}")),
+        Start::Integer(x) => Some(format!("{x}")),
+        Start::Boolean(x) => Some(format!("{x}")),
+        Start::String(x) => Some(x.to_string()),
+    }
+}
+
+/// A complete modelDescription.xml for `M` (a draft: the committed file is what ships).
+pub fn draft_xml<M: Model>(description: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        s,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{desc}" author="fescycle project" version="{ver}" generationTool="fmi2-export (fescycle)" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        id = M::MODEL_IDENTIFIER,
+        guid = M::GUID,
+        desc = xml_escape(description),
+        ver = env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        s,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        M::MODEL_IDENTIFIER
+    );
+    let units: BTreeSet<&str> = M::VARIABLES.iter().map(|v| v.unit).filter(|u| !u.is_empty()).collect();
+    if !units.is_empty() {
+        let _ = writeln!(s, "  <UnitDefinitions>");
+        for u in &units {
+            let displays: Vec<_> = DISPLAY_UNITS.iter().filter(|d| d.0 == *u).collect();
+            let base = base_unit(u).map(|(exp, factor)| {
+                if factor == 1.0 {
+                    format!("<BaseUnit {exp}/>")
+                } else {
+                    format!("<BaseUnit {exp} factor=\"{factor:e}\"/>")
+                }
+            });
+            let _ = write!(s, "    <Unit name=\"{}\">", xml_escape(u));
+            if let Some(b) = base {
+                let _ = write!(s, "{b}");
+            }
+            for d in displays {
+                let _ = write!(s, "<DisplayUnit name=\"{}\" factor=\"{}\"/>", xml_escape(d.1), d.2);
+            }
+            let _ = writeln!(s, "</Unit>");
+        }
+        let _ = writeln!(s, "  </UnitDefinitions>");
+    }
+    let _ = writeln!(s, "  <LogCategories>");
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(s, "    <Category name=\"{name}\" description=\"{}\"/>", xml_escape(desc));
+    }
+    let _ = writeln!(s, "  </LogCategories>");
+    let _ = writeln!(s, r#"  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>"#);
+    let _ = writeln!(s, "  <ModelVariables>");
+    for (i, v) in M::VARIABLES.iter().enumerate() {
+        let _ = writeln!(s, "    <!-- {} -->", i + 1);
+        let _ = writeln!(
+            s,
+            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"{}\" variability=\"{}\" description=\"{}\">",
+            xml_escape(v.name),
+            v.vr,
+            v.causality.xml_name(),
+            v.variability.xml_name(),
+            xml_escape(v.description)
+        );
+        let mut attrs = String::new();
+        if let Some(t) = start_text(&v.start) {
+            let _ = write!(attrs, " start=\"{}\"", xml_escape(&t));
+        }
+        if !v.unit.is_empty() {
+            let _ = write!(attrs, " unit=\"{}\"", xml_escape(v.unit));
+        }
+        if !v.display_unit.is_empty() {
+            let _ = write!(attrs, " displayUnit=\"{}\"", xml_escape(v.display_unit));
+        }
+        let _ = writeln!(s, "      <{}{attrs}/>", v.ty.xml_name());
+        let _ = writeln!(s, "    </ScalarVariable>");
+    }
+    let _ = writeln!(s, "  </ModelVariables>");
+    let _ = writeln!(s, "  <ModelStructure>");
+    let outputs: Vec<usize> = M::VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    let initial: Vec<usize> = M::VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
+        .map(|(i, _)| i + 1)
+        .collect();
+    let _ = writeln!(s, "    <Outputs>");
+    for i in &outputs {
+        let _ = writeln!(s, "      <Unknown index=\"{i}\"/>");
+    }
+    let _ = writeln!(s, "    </Outputs>");
+    let _ = writeln!(s, "    <InitialUnknowns>");
+    for i in &initial {
+        let _ = writeln!(s, "      <Unknown index=\"{i}\"/>");
+    }
+    let _ = writeln!(s, "    </InitialUnknowns>");
+    let _ = writeln!(s, "  </ModelStructure>");
+    let _ = writeln!(s, "</fmiModelDescription>");
+    s
+}
+
+// ----- parsing (serde over quick-xml) -----
+
+/// A parsed modelDescription.xml (the parts this project uses).
+#[derive(Debug, Deserialize)]
+pub struct ModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    pub fmi_version: String,
+    #[serde(rename = "@modelName")]
+    pub model_name: String,
+    #[serde(rename = "@guid")]
+    pub guid: String,
+    #[serde(rename = "CoSimulation")]
+    pub co_simulation: Option<CoSimulation>,
+    #[serde(rename = "UnitDefinitions")]
+    pub unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "LogCategories")]
+    pub log_categories: Option<LogCategories>,
+    #[serde(rename = "ModelVariables")]
+    pub model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    pub model_structure: ModelStructure,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    pub can_get_and_set_fmu_state: Option<bool>,
+    #[serde(rename = "@canSerializeFMUstate")]
+    pub can_serialize_fmu_state: Option<bool>,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    pub can_not_use_memory_management_functions: Option<bool>,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    pub provides_directional_derivative: Option<bool>,
+    #[serde(rename = "@canInterpolateInputs")]
+    pub can_interpolate_inputs: Option<bool>,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    pub max_output_derivative_order: Option<u32>,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    pub can_handle_variable_communication_step_size: Option<bool>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+pub struct UnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    pub units: Vec<Unit>,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct Unit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "DisplayUnit", default)]
+    pub display_units: Vec<DisplayUnit>,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct DisplayUnit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@factor", default = "one")]
+    pub factor: f64,
+    #[serde(rename = "@offset", default)]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize, Default)]
+pub struct LogCategories {
+    #[serde(rename = "Category", default)]
+    pub categories: Vec<Category>,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct Category {
+    #[serde(rename = "@name")]
+    pub name: String,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct ModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    pub variables: Vec<ScalarVariable>,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct ScalarVariable {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@valueReference")]
+    pub value_reference: u32,
+    #[serde(rename = "@causality")]
+    pub causality: Option<String>,
+    #[serde(rename = "@variability")]
+    pub variability: Option<String>,
+    #[serde(rename = "@initial")]
+    pub initial: Option<String>,
+    #[serde(rename = "@description")]
+    pub description: Option<String>,
+    #[serde(rename = "Real")]
+    pub real: Option<TypeAttributes>,
+    #[serde(rename = "Integer")]
+    pub integer: Option<TypeAttributes>,
+    #[serde(rename = "Boolean")]
+    pub boolean: Option<TypeAttributes>,
+    #[serde(rename = "String")]
+    pub string: Option<TypeAttributes>,
+}
+
+impl ScalarVariable {
+    /// The base type and its attributes.
+    pub fn typed(&self) -> Option<(VarType, &TypeAttributes)> {
+        [
+            (VarType::Real, &self.real),
+            (VarType::Integer, &self.integer),
+            (VarType::Boolean, &self.boolean),
+            (VarType::String, &self.string),
+        ]
+        .into_iter()
+        .find_map(|(t, a)| a.as_ref().map(|a| (t, a)))
+    }
+    /// Causality with the FMI default `local`.
+    pub fn causality(&self) -> &str {
+        self.causality.as_deref().unwrap_or("local")
+    }
+    /// Variability with the FMI default `continuous`.
+    pub fn variability(&self) -> &str {
+        self.variability.as_deref().unwrap_or("continuous")
+    }
+}
+
+#[derive(Debug, Deserialize)]
+pub struct TypeAttributes {
+    #[serde(rename = "@start")]
+    pub start: Option<String>,
+    #[serde(rename = "@unit")]
+    pub unit: Option<String>,
+    #[serde(rename = "@displayUnit")]
+    pub display_unit: Option<String>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+pub struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    pub outputs: Option<Unknowns>,
+    #[serde(rename = "InitialUnknowns")]
+    pub initial_unknowns: Option<Unknowns>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+pub struct Unknowns {
+    #[serde(rename = "Unknown", default)]
+    pub unknowns: Vec<Unknown>,
+}
+
+#[derive(Debug, Deserialize)]
+pub struct Unknown {
+    #[serde(rename = "@index")]
+    pub index: usize,
+}
+
+/// Parse a modelDescription.xml.
+pub fn parse(xml: &str) -> Result<ModelDescription, String> {
+    quick_xml::de::from_str(xml).map_err(|e| format!("not a readable FMI 2.0 modelDescription: {e}"))
+}
+
+fn start_matches(rust: &Start, xml: Option<&str>) -> bool {
+    match (rust, xml) {
+        (Start::None, None) => true,
+        (Start::Real(x), Some(s)) => s.trim().parse::<f64>().is_ok_and(|y| y == *x),
+        (Start::Integer(x), Some(s)) => s.trim().parse::<i32>().is_ok_and(|y| y == *x),
+        (Start::Boolean(x), Some(s)) => match s.trim() {
+            "true" | "1" => *x,
+            "false" | "0" => !*x,
+            _ => false,
+        },
+        (Start::String(x), Some(s)) => s == *x,
+        _ => false,
+    }
+}
+
+/// Compare the XML text with `M`'s variable table; every difference is one line of the error.
+pub fn check_model_description<M: Model>(xml: &str) -> Result<(), Vec<String>> {
+    let md = parse(xml).map_err(|e| vec![e])?;
+    let mut errs = Vec::new();
+    if md.fmi_version != "2.0" {
+        errs.push(format!("fmiVersion is {:?}, not \"2.0\"", md.fmi_version));
+    }
+    if md.guid != M::GUID {
+        errs.push(format!("guid {} differs from the model's {}", md.guid, M::GUID));
+    }
+    match &md.co_simulation {
+        None => errs.push("no <CoSimulation> element".into()),
+        Some(cs) => {
+            if cs.model_identifier != M::MODEL_IDENTIFIER {
+                errs.push(format!(
+                    "modelIdentifier {} differs from the model's {}",
+                    cs.model_identifier,
+                    M::MODEL_IDENTIFIER
+                ));
+            }
+            let flags = [
+                ("canGetAndSetFMUstate", cs.can_get_and_set_fmu_state, true),
+                ("canSerializeFMUstate", cs.can_serialize_fmu_state, true),
+                ("canNotUseMemoryManagementFunctions", cs.can_not_use_memory_management_functions, true),
+                ("canHandleVariableCommunicationStepSize", cs.can_handle_variable_communication_step_size, true),
+                ("providesDirectionalDerivative", cs.provides_directional_derivative, false),
+                ("canInterpolateInputs", cs.can_interpolate_inputs, false),
+            ];
+            for (name, value, want) in flags {
+                if value.unwrap_or(false) != want {
+                    errs.push(format!("CoSimulation {name} must be {want} (the glue implements exactly that)"));
+                }
+            }
+            if cs.max_output_derivative_order.unwrap_or(0) != 0 {
+                errs.push("CoSimulation maxOutputDerivativeOrder must be 0".into());
+            }
+        }
+    }
+    // log categories
+    let cats: Vec<&str> =
+        md.log_categories.iter().flat_map(|c| c.categories.iter().map(|c| c.name.as_str())).collect();
+    let want: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+    if cats != want {
+        errs.push(format!("LogCategories are {cats:?}, the glue logs {want:?}"));
+    }
+    // units
+    let units: HashMap<&str, &Unit> = md
+        .unit_definitions
+        .iter()
+        .flat_map(|u| u.units.iter().map(|u| (u.name.as_str(), u)))
+        .collect();
+    // variables
+    let mut names = HashMap::new();
+    let mut vrs = HashMap::new();
+    for (i, x) in md.model_variables.variables.iter().enumerate() {
+        if names.insert(x.name.as_str(), i).is_some() {
+            errs.push(format!("variable '{}' is declared twice", x.name));
+        }
+        if let Some(other) = vrs.insert(x.value_reference, x.name.as_str()) {
+            errs.push(format!("value reference {} is used by '{}' and '{}'", x.value_reference, other, x.name));
+        }
+        if !M::VARIABLES.iter().any(|v| v.name == x.name) {
+            errs.push(format!("'{}' is in the XML but the Rust model does not declare it", x.name));
+        }
+    }
+    for v in M::VARIABLES {
+        let Some(&i) = names.get(v.name) else {
+            errs.push(format!("'{}' (vr {}) is declared in Rust but missing from the XML", v.name, v.vr));
+            continue;
+        };
+        let x = &md.model_variables.variables[i];
+        compare_variable(v, x, &units, &mut errs);
+    }
+    // model structure
+    let n = md.model_variables.variables.len();
+    let index_of = |name: &str| names.get(name).map(|i| i + 1);
+    let expect_outputs: BTreeSet<usize> = M::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .filter_map(|v| index_of(v.name))
+        .collect();
+    let expect_initial: BTreeSet<usize> = M::VARIABLES
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
+        .filter_map(|v| index_of(v.name))
+        .collect();
+    let listed = |u: &Option<Unknowns>, what: &str, errs: &mut Vec<String>| -> BTreeSet<usize> {
+        let mut set = BTreeSet::new();
+        for k in u.iter().flat_map(|u| u.unknowns.iter()) {
+            if k.index == 0 || k.index > n {
+                errs.push(format!("ModelStructure/{what} index {} is outside 1..={n}", k.index));
+            } else if !set.insert(k.index) {
+                errs.push(format!("ModelStructure/{what} lists index {} twice", k.index));
+            }
+        }
+        set
+    };
+    let outs = listed(&md.model_structure.outputs, "Outputs", &mut errs);
+    let inits = listed(&md.model_structure.initial_unknowns, "InitialUnknowns", &mut errs);
+    let name_at = |i: usize| md.model_variables.variables.get(i - 1).map(|v| v.name.as_str()).unwrap_or("?");
+    for i in expect_outputs.difference(&outs) {
+        errs.push(format!("output '{}' (index {i}) is missing from ModelStructure/Outputs", name_at(*i)));
+    }
+    for i in outs.difference(&expect_outputs) {
+        errs.push(format!("ModelStructure/Outputs lists '{}' (index {i}), which is not an output", name_at(*i)));
+    }
+    for i in expect_initial.difference(&inits) {
+        errs.push(format!("'{}' (index {i}) is missing from ModelStructure/InitialUnknowns", name_at(*i)));
+    }
+    if errs.is_empty() {
+        Ok(())
+    } else {
+        Err(errs)
+    }
+}
+
+fn compare_variable(v: &Variable, x: &ScalarVariable, units: &HashMap<&str, &Unit>, errs: &mut Vec<String>) {
+    let name = v.name;
+    if x.value_reference != v.vr {
+        errs.push(format!("'{name}': valueReference {} in the XML, {} in Rust", x.value_reference, v.vr));
+    }
+    if x.causality() != v.causality.xml_name() {
+        errs.push(format!("'{name}': causality {} in the XML, {} in Rust", x.causality(), v.causality.xml_name()));
+    }
+    if x.variability() != v.variability.xml_name() {
+        errs.push(format!(
+            "'{name}': variability {} in the XML, {} in Rust",
+            x.variability(),
+            v.variability.xml_name()
+        ));
+    }
+    if x.description.as_deref().unwrap_or("") != v.description {
+        errs.push(format!("'{name}': description differs between the XML and Rust"));
+    }
+    let Some((ty, attrs)) = x.typed() else {
+        errs.push(format!("'{name}': no type element in the XML"));
+        return;
+    };
+    if ty != v.ty {
+        errs.push(format!("'{name}': type {} in the XML, {} in Rust", ty.xml_name(), v.ty.xml_name()));
+    }
+    if !start_matches(&v.start, attrs.start.as_deref()) {
+        errs.push(format!(
+            "'{name}': start {:?} in the XML, {:?} in Rust",
+            attrs.start.as_deref().unwrap_or("(none)"),
+            start_text(&v.start).unwrap_or("(none)".into())
+        ));
+    }
+    let xu = attrs.unit.as_deref().unwrap_or("");
+    if xu != v.unit {
+        errs.push(format!("'{name}': unit {xu:?} in the XML, {:?} in Rust", v.unit));
+    }
+    if !xu.is_empty() && !units.contains_key(xu) {
+        errs.push(format!("'{name}': unit {xu:?} is not defined in UnitDefinitions"));
+    }
+    let xd = attrs.display_unit.as_deref().unwrap_or("");
+    if xd != v.display_unit {
+        errs.push(format!("'{name}': displayUnit {xd:?} in the XML, {:?} in Rust", v.display_unit));
+    }
+    if !xd.is_empty() && !units.get(xu).is_some_and(|u| u.display_units.iter().any(|d| d.name == xd)) {
+        errs.push(format!("'{name}': displayUnit {xd:?} is not defined for unit {xu:?}"));
+    }
+    // FMI 2.0 rules the glue relies on.
+    if matches!(v.causality, Causality::Parameter | Causality::Input) && v.start == Start::None {
+        errs.push(format!("'{name}': parameters and inputs need a start value"));
+    }
+    if v.causality == Causality::Output && v.start != Start::None {
+        errs.push(format!("'{name}': calculated outputs must not have a start value"));
+    }
+    if v.causality == Causality::Parameter
+        && !matches!(v.variability, Variability::Fixed | Variability::Tunable)
+    {
+        errs.push(format!("'{name}': a parameter must be fixed or tunable"));
+    }
+    if x.initial.is_some() {
+        errs.push(format!("'{name}': the XML sets initial=, the glue relies on the FMI defaults"));
+    }
+}
+
+/// Check the Rust table alone: unique names and value references, types consistent with
+/// start values. Run by every model crate's tests.
+pub fn check_variable_table(vars: &[Variable]) -> Result<(), Vec<String>> {
+    let mut errs = Vec::new();
+    let mut names = BTreeSet::new();
+    let mut vrs = BTreeSet::new();
+    for v in vars {
+        if !names.insert(v.name) {
+            errs.push(format!("name '{}' declared twice", v.name));
+        }
+        if !vrs.insert(v.vr) {
+            errs.push(format!("value reference {} used twice ('{}')", v.vr, v.name));
+        }
+        let start_ty = match v.start {
+            Start::None => None,
+            Start::Real(_) => Some(VarType::Real),
+            Start::Integer(_) => Some(VarType::Integer),
+            Start::Boolean(_) => Some(VarType::Boolean),
+            Start::String(_) => Some(VarType::String),
+        };
+        if start_ty.is_some_and(|t| t != v.ty) {
+            errs.push(format!("'{}': start value of another type", v.name));
+        }
+        if let Start::Real(x) = v.start {
+            if !x.is_finite() {
+                errs.push(format!("'{}': start value {x} is not finite", v.name));
+            }
+        }
+        if !v.display_unit.is_empty() && !DISPLAY_UNITS.iter().any(|d| d.0 == v.unit && d.1 == v.display_unit) {
+            errs.push(format!("'{}': display unit {} is not known for unit {}", v.name, v.display_unit, v.unit));
+        }
+        if v.name.is_empty() || !v.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            errs.push(format!("'{}': names are snake_case (flat naming convention)", v.name));
+        }
+    }
+    if errs.is_empty() {
+        Ok(())
+    } else {
+        Err(errs)
+    }
+}

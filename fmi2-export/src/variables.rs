@@ -1,0 +1,275 @@
+//! The Rust side of a modelDescription: one [`Variable`] per scalar variable.
+//!
+//! Each model crate declares a `const VARIABLES: &[Variable]` table. The XML files in
+//! `modelDescriptions/` are what ships; a test in every model crate
+//! ([`crate::md::check_model_description`]) fails when the two disagree.
+
+use serde::{Deserialize, Serialize};
+
+/// FMI 2.0 base type of a scalar variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    /// The XML element name (`Real`, `Integer`, ...).
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// FMI 2.0 causality.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+impl Causality {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+/// FMI 2.0 variability.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// Start value; its variant also fixes the variable's type for parameters and inputs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Start {
+    /// No start value (calculated outputs and calculated parameters).
+    None,
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(&'static str),
+}
+
+/// One scalar variable as the modelDescription declares it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub start: Start,
+    /// Unit name as declared in `<UnitDefinitions>` (`""` for none).
+    pub unit: &'static str,
+    /// Display unit (`"deg"`, `"rpm"`, or `""`).
+    pub display_unit: &'static str,
+    pub description: &'static str,
+}
+
+const fn type_of(start: Start) -> VarType {
+    match start {
+        Start::Real(_) | Start::None => VarType::Real,
+        Start::Integer(_) => VarType::Integer,
+        Start::Boolean(_) => VarType::Boolean,
+        Start::String(_) => VarType::String,
+    }
+}
+
+impl Variable {
+    /// A fixed parameter (`causality="parameter" variability="fixed"`); the start value's
+    /// variant gives its type.
+    pub const fn parameter(
+        vr: u32,
+        name: &'static str,
+        start: Start,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            ty: type_of(start),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start,
+            unit,
+            display_unit: "",
+            description,
+        }
+    }
+
+    /// An input (Real: continuous; Integer/Boolean: discrete) with its start value.
+    pub const fn input(
+        vr: u32,
+        name: &'static str,
+        start: Start,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Self {
+        let ty = type_of(start);
+        Variable {
+            name,
+            vr,
+            ty,
+            causality: Causality::Input,
+            variability: match ty {
+                VarType::Real => Variability::Continuous,
+                _ => Variability::Discrete,
+            },
+            start,
+            unit,
+            display_unit: "",
+            description,
+        }
+    }
+
+    /// A calculated output (Real: continuous; Integer/Boolean: discrete), no start value.
+    pub const fn output(
+        vr: u32,
+        name: &'static str,
+        ty: VarType,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            ty,
+            causality: Causality::Output,
+            variability: match ty {
+                VarType::Real => Variability::Continuous,
+                _ => Variability::Discrete,
+            },
+            start: Start::None,
+            unit,
+            display_unit: "",
+            description,
+        }
+    }
+
+    /// Make a parameter tunable (settable between steps).
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Declare a display unit (`deg` for `rad`, `rpm` for `rad/s`).
+    pub const fn display(mut self, display_unit: &'static str) -> Self {
+        self.display_unit = display_unit;
+        self
+    }
+
+    /// True when an importer may set this variable at all.
+    pub fn is_settable(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+}
+
+/// Find a variable by name in a table (set-up time only, never in a stepping loop).
+pub fn by_name<'a>(vars: &'a [Variable], name: &str) -> Option<&'a Variable> {
+    vars.iter().find(|v| v.name == name)
+}
+
+/// The current values of every variable, indexed directly by value reference.
+///
+/// Value references are unique across types within one FMU, so each typed vector is as long
+/// as the largest value reference plus one and slot `vr` of the vector of the variable's type
+/// holds its value. Reading or writing is an index, never a lookup.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values {
+    pub reals: Vec<f64>,
+    pub integers: Vec<i32>,
+    pub booleans: Vec<bool>,
+    pub strings: Vec<String>,
+}
+
+impl Values {
+    /// Values holding every variable's start value (0 / false / "" where there is none).
+    pub fn from_variables(vars: &[Variable]) -> Self {
+        let n = vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
+        let mut values = Values {
+            reals: vec![0.0; n],
+            integers: vec![0; n],
+            booleans: vec![false; n],
+            strings: vec![String::new(); n],
+        };
+        for v in vars {
+            let i = v.vr as usize;
+            match v.start {
+                Start::None => {}
+                Start::Real(x) => values.reals[i] = x,
+                Start::Integer(x) => values.integers[i] = x,
+                Start::Boolean(x) => values.booleans[i] = x,
+                Start::String(x) => values.strings[i] = x.to_string(),
+            }
+        }
+        values
+    }
+
+    #[inline]
+    pub fn real(&self, vr: u32) -> f64 {
+        self.reals[vr as usize]
+    }
+    #[inline]
+    pub fn set_real(&mut self, vr: u32, value: f64) {
+        self.reals[vr as usize] = value;
+    }
+    #[inline]
+    pub fn integer(&self, vr: u32) -> i32 {
+        self.integers[vr as usize]
+    }
+    #[inline]
+    pub fn set_integer(&mut self, vr: u32, value: i32) {
+        self.integers[vr as usize] = value;
+    }
+    #[inline]
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.booleans[vr as usize]
+    }
+    #[inline]
+    pub fn set_boolean(&mut self, vr: u32, value: bool) {
+        self.booleans[vr as usize] = value;
+    }
+    #[inline]
+    pub fn string(&self, vr: u32) -> &str {
+        &self.strings[vr as usize]
+    }
+    #[inline]
+    pub fn set_string(&mut self, vr: u32, value: &str) {
+        let s = &mut self.strings[vr as usize];
+        s.clear();
+        s.push_str(value);
+    }
+}

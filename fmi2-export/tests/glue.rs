@@ -1,0 +1,398 @@
+//! The glue's state machine, value checks, FMU state and C layer, on a small test model
+//! (a first-order lag `tau y' + y = k u`, solved exactly). The model lives only in this test.
+
+use fmi2_export::ffi;
+use fmi2_export::md::{check_model_description, draft_xml};
+use fmi2_export::{Context, Instance, Model, Start, State, Status, Values, VarType, Variable};
+use serde::{Deserialize, Serialize};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+
+mod vr {
+    pub const TAU: u32 = 0;
+    pub const GAIN: u32 = 1;
+    pub const MODE: u32 = 2;
+    pub const ENABLED: u32 = 3;
+    pub const LABEL: u32 = 4;
+    pub const U: u32 = 200;
+    pub const Y: u32 = 300;
+    pub const STEPS: u32 = 301;
+    pub const POSITIVE: u32 = 302;
+}
+
+const VARS: &[Variable] = &[
+    Variable::parameter(vr::TAU, "tau", Start::Real(0.5), "s", "time constant"),
+    Variable::parameter(vr::GAIN, "gain", Start::Real(2.0), "", "gain").tunable(),
+    Variable::parameter(vr::MODE, "mode", Start::Integer(1), "", "1 normal, 2 panic in doStep"),
+    Variable::parameter(vr::ENABLED, "enabled", Start::Boolean(true), "", "switch"),
+    Variable::parameter(vr::LABEL, "label", Start::String("lag"), "", "a string parameter"),
+    Variable::input(vr::U, "u", Start::Real(0.0), "rad", "input").display("deg"),
+    Variable::output(vr::Y, "y", VarType::Real, "rad", "output").display("deg"),
+    Variable::output(vr::STEPS, "steps", VarType::Integer, "", "steps taken"),
+    Variable::output(vr::POSITIVE, "positive", VarType::Boolean, "", "y > 0"),
+];
+
+#[derive(Clone, Serialize, Deserialize)]
+struct Lag {
+    tau: f64,
+    y: f64,
+    steps: i32,
+    warned: bool,
+}
+
+impl Model for Lag {
+    const MODEL_IDENTIFIER: &'static str = "lag";
+    const GUID: &'static str = "{00000000-0000-0000-0000-00000000001a}";
+    const VARIABLES: &'static [Variable] = VARS;
+    fn new() -> Self {
+        Lag { tau: 0.0, y: 0.0, steps: 0, warned: false }
+    }
+    fn initialize(&mut self, v: &mut Values, _t0: f64, _ctx: &mut Context) -> Result<(), String> {
+        self.tau = v.real(vr::TAU);
+        if self.tau <= 0.0 {
+            return Err(format!("parameter tau = {} must be > 0", self.tau));
+        }
+        self.write(v);
+        Ok(())
+    }
+    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, ctx: &mut Context) -> Result<(), String> {
+        if v.integer(vr::MODE) == 2 {
+            panic!("deliberate panic");
+        }
+        let u = v.real(vr::U);
+        if u > 100.0 && !self.warned {
+            self.warned = true;
+            ctx.warning("u above 100");
+        }
+        let target = v.real(vr::GAIN) * u;
+        self.y = target + (self.y - target) * (-h / self.tau).exp();
+        self.steps += 1;
+        self.write(v);
+        Ok(())
+    }
+}
+
+impl Lag {
+    fn write(&self, v: &mut Values) {
+        v.set_real(vr::Y, self.y);
+        v.set_integer(vr::STEPS, self.steps);
+        v.set_boolean(vr::POSITIVE, self.y > 0.0);
+    }
+}
+
+fn ready() -> Instance<Lag> {
+    let mut i = Instance::<Lag>::new("lag");
+    assert_eq!(i.setup_experiment(0.0, Some(10.0)), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    i
+}
+
+fn y(i: &mut Instance<Lag>) -> f64 {
+    let mut o = [0.0];
+    assert_eq!(i.get_real(&[vr::Y], &mut o), Status::Ok);
+    o[0]
+}
+
+#[test]
+fn legal_sequence_and_exact_solution() {
+    let mut i = ready();
+    assert_eq!(i.set_real(&[vr::U], &[1.0]), Status::Ok);
+    let h = 0.01;
+    for k in 0..100 {
+        assert_eq!(i.do_step(k as f64 * h, h), Status::Ok);
+    }
+    let exact = 2.0 * (1.0 - (-1.0f64 / 0.5).exp());
+    assert!((y(&mut i) - exact).abs() < 1e-12);
+    let mut n = [0];
+    assert_eq!(i.get_integer(&[vr::STEPS], &mut n), Status::Ok);
+    assert_eq!(n[0], 100);
+    assert_eq!(i.terminate(), Status::Ok);
+    assert_eq!(i.state(), State::Terminated);
+}
+
+#[test]
+fn illegal_calls_return_error_and_reset_recovers() {
+    type Case = fn(&mut Instance<Lag>) -> Status;
+    let cases: &[(&str, Case)] = &[
+        ("doStep before initialisation", |i| i.do_step(0.0, 0.1)),
+        ("getReal before initialisation", |i| i.get_real(&[vr::Y], &mut [0.0])),
+        ("exit init without enter", |i| i.exit_initialization_mode()),
+        ("setupExperiment in init mode", |i| {
+            i.enter_initialization_mode();
+            i.setup_experiment(0.0, None)
+        }),
+        ("terminate before init", |i| i.terminate()),
+        ("set an output", |i| i.set_real(&[vr::Y], &[1.0])),
+        ("unknown value reference", |i| i.set_real(&[9999], &[1.0])),
+        ("wrong type", |i| i.set_integer(&[vr::U], &[1])),
+        ("NaN input", |i| i.set_real(&[vr::U], &[f64::NAN])),
+        ("infinite input", |i| i.set_real(&[vr::U], &[f64::INFINITY])),
+        ("cancelStep", |i| i.cancel_step()),
+    ];
+    for (what, case) in cases {
+        let mut i = Instance::<Lag>::new("lag");
+        assert_eq!(case(&mut i), Status::Error, "{what}");
+        assert_eq!(i.state(), State::Error, "{what}");
+        assert!(i.log_messages().iter().any(|m| m.0 == Status::Error), "{what}: no error logged");
+        assert_eq!(i.reset(), Status::Ok, "{what}");
+        assert_eq!(i.setup_experiment(0.0, None), Status::Ok, "{what}");
+        assert_eq!(i.enter_initialization_mode(), Status::Ok, "{what}");
+        assert_eq!(i.exit_initialization_mode(), Status::Ok, "{what}");
+        assert_eq!(i.do_step(0.0, 0.1), Status::Ok, "{what}: unusable after reset");
+    }
+}
+
+#[test]
+fn step_time_bookkeeping() {
+    let mut i = ready();
+    assert_eq!(i.do_step(0.0, 0.0), Status::Error, "h = 0");
+    let mut i = ready();
+    assert_eq!(i.do_step(0.0, -0.1), Status::Error, "h < 0");
+    let mut i = ready();
+    assert_eq!(i.do_step(0.0, 0.1), Status::Ok);
+    assert_eq!(i.do_step(0.3, 0.1), Status::Error, "gap in time");
+    let mut i = ready();
+    assert_eq!(i.do_step(0.0, 0.1), Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.1), Status::Error, "repeated step");
+    let mut i = ready();
+    assert_eq!(i.do_step(0.0, 10.5), Status::Error, "past the stop time");
+    // A master accumulating t += h in floating point: 10,000 steps within the tolerance.
+    let mut i = ready();
+    let mut t = 0.0;
+    for _ in 0..1000 {
+        assert_eq!(i.do_step(t, 0.001), Status::Ok);
+        t += 0.001;
+    }
+}
+
+#[test]
+fn parameters_fixed_after_init_tunable_allowed() {
+    let mut i = ready();
+    assert_eq!(i.set_real(&[vr::TAU], &[1.0]), Status::Error);
+    let mut i = ready();
+    assert_eq!(i.set_real(&[vr::GAIN], &[3.0]), Status::Ok);
+    assert_eq!(i.set_real(&[vr::U], &[1.0]), Status::Ok);
+    assert_eq!(i.do_step(0.0, 100.0), Status::Error, "stop time 10");
+    let mut i = ready();
+    i.set_real(&[vr::GAIN], &[3.0]);
+    i.set_real(&[vr::U], &[1.0]);
+    assert_eq!(i.do_step(0.0, 5.0), Status::Ok);
+    assert!((y(&mut i) - 3.0).abs() < 1e-3);
+}
+
+#[test]
+fn invalid_parameter_fails_initialisation_with_its_name() {
+    let mut i = Instance::<Lag>::new("lag");
+    i.set_real(&[vr::TAU], &[-1.0]);
+    i.enter_initialization_mode();
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    let msg = &i.log_messages().last().unwrap().2;
+    assert!(msg.contains("tau") && msg.contains("-1"), "{msg}");
+}
+
+#[test]
+fn model_warning_and_panic() {
+    let mut i = ready();
+    i.set_real(&[vr::U], &[200.0]);
+    assert_eq!(i.do_step(0.0, 0.1), Status::Warning);
+    assert_eq!(i.do_step(0.1, 0.1), Status::Ok, "one-time warning");
+    let mut i = Instance::<Lag>::new("lag");
+    i.set_integer(&[vr::MODE], &[2]);
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    assert_eq!(i.do_step(0.0, 0.1), Status::Error);
+    assert!(i.log_messages().last().unwrap().2.contains("deliberate panic"));
+    assert_eq!(i.reset(), Status::Ok);
+}
+
+#[test]
+fn fmu_state_round_trip_gives_the_same_trajectory() {
+    let mut i = ready();
+    i.set_real(&[vr::U], &[1.0]);
+    for k in 0..10 {
+        i.do_step(k as f64 * 0.1, 0.1);
+    }
+    let saved = i.get_fmu_state().ok().unwrap();
+    let bytes = Instance::serialize_fmu_state(&saved).unwrap();
+    let run = |i: &mut Instance<Lag>| {
+        let mut ys = vec![];
+        for k in 10..20 {
+            i.set_real(&[vr::U], &[(k as f64).sin()]);
+            assert_eq!(i.do_step(k as f64 * 0.1, 0.1), Status::Ok);
+            ys.push(y(i));
+        }
+        ys
+    };
+    let first = run(&mut i);
+    assert_eq!(i.set_fmu_state(&saved), Status::Ok);
+    assert_eq!(run(&mut i), first);
+    let restored = i.deserialize_fmu_state(&bytes).ok().unwrap();
+    let mut j = Instance::<Lag>::new("other");
+    assert_eq!(j.set_fmu_state(&restored), Status::Ok);
+    assert_eq!(run(&mut j), first);
+    assert!(i.deserialize_fmu_state(&bytes[..bytes.len() / 2]).is_err());
+}
+
+#[test]
+fn reset_and_rerun_is_identical() {
+    let mut i = ready();
+    let run = |i: &mut Instance<Lag>| {
+        let mut ys = vec![];
+        for k in 0..50 {
+            i.set_real(&[vr::U], &[(k as f64 * 0.3).cos()]);
+            i.do_step(k as f64 * 0.01, 0.01);
+            ys.push(y(i));
+        }
+        ys
+    };
+    let a = run(&mut i);
+    assert_eq!(i.reset(), Status::Ok);
+    i.setup_experiment(0.0, Some(10.0));
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    assert_eq!(run(&mut i), a);
+}
+
+#[test]
+fn debug_logging_categories() {
+    let mut i = ready();
+    assert_eq!(i.set_debug_logging(true, &["logEvents", "logAll"]), Status::Ok);
+    assert_eq!(i.set_debug_logging(true, &["noSuchCategory"]), Status::Error);
+}
+
+#[test]
+fn model_description_draft_checks_and_detects_drift() {
+    let xml = draft_xml::<Lag>("test lag");
+    check_model_description::<Lag>(&xml).unwrap();
+    let drifts = [
+        ("valueReference=\"200\"", "valueReference=\"201\"", "valueReference"),
+        ("start=\"0.5\"", "start=\"0.6\"", "start"),
+        ("unit=\"s\"/>", "unit=\"ms\"/>", "unit"),
+        ("causality=\"input\"", "causality=\"parameter\"", "causality"),
+        ("variability=\"tunable\"", "variability=\"fixed\"", "variability"),
+        ("<Integer start=\"1\"/>", "<Real start=\"1\"/>", "type"),
+        ("name=\"gain\"", "name=\"gain2\"", "missing"),
+        ("      <Unknown index=\"7\"/>\n", "", "Outputs"),
+        ("guid=\"{00000000", "guid=\"{10000000", "guid"),
+    ];
+    for (from, to, what) in drifts {
+        assert!(xml.contains(from), "{from}");
+        let bad = xml.replacen(from, to, 1);
+        let errs = check_model_description::<Lag>(&bad).expect_err(what);
+        assert!(!errs.is_empty(), "{what}");
+    }
+}
+
+// ----- the C layer -----
+
+static LOGGED: std::sync::Mutex<Vec<(usize, c_int, String)>> = std::sync::Mutex::new(Vec::new());
+
+/// Defining a C-variadic function is unstable in Rust, so the test logger takes the one
+/// argument the glue passes after the "%s" format as a sixth parameter: on x86_64 System V
+/// (the only platform this project ships) both land in the same register.
+unsafe extern "C" fn logger_fixed(env: *mut c_void, _name: *const c_char, status: c_int, _cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
+    assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s");
+    let text = CStr::from_ptr(msg).to_string_lossy().into_owned();
+    LOGGED.lock().unwrap().push((env as usize, status, text));
+}
+
+fn callbacks(env: usize) -> ffi::Fmi2CallbackFunctions {
+    ffi::Fmi2CallbackFunctions {
+        // SAFETY: see `logger_fixed`.
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char),
+                unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
+            >(logger_fixed)
+        }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: env as *mut c_void,
+    }
+}
+
+#[test]
+fn c_layer_instantiate_checks_and_logs_with_environment() {
+    unsafe {
+        let guid = CString::new(Lag::GUID).unwrap();
+        let name = CString::new("c-lag").unwrap();
+        let cb = callbacks(42);
+        // callbacks struct copied: drop ours right after instantiate
+        let c = {
+            let tmp = callbacks(42);
+            ffi::instantiate::<Lag>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &tmp, 0, 0)
+        };
+        assert!(!c.is_null());
+        assert_eq!(ffi::do_step::<Lag>(c, 0.0, 0.1, 0), Status::Error as c_int);
+        let logged = LOGGED.lock().unwrap().iter().any(|(env, st, m)| *env == 42 && *st == 3 && m.contains("fmi2DoStep"));
+        assert!(logged, "error logged with the caller's environment");
+        assert_eq!(ffi::reset::<Lag>(c), 0);
+        let vr = [vr::U];
+        assert_eq!(ffi::set_real::<Lag>(c, vr.as_ptr(), 1, [f64::NAN].as_ptr()), 3);
+        ffi::free_instance::<Lag>(c);
+
+        let wrong = CString::new("{bad}").unwrap();
+        assert!(ffi::instantiate::<Lag>(name.as_ptr(), 1, wrong.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        assert!(ffi::instantiate::<Lag>(std::ptr::null(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        let empty = CString::new("").unwrap();
+        assert!(ffi::instantiate::<Lag>(empty.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        assert!(ffi::instantiate::<Lag>(name.as_ptr(), 0, guid.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        // NULL component
+        assert_eq!(ffi::do_step::<Lag>(std::ptr::null_mut(), 0.0, 0.1, 0), 3);
+        assert_eq!(ffi::get_real::<Lag>(std::ptr::null_mut(), vr.as_ptr(), 1, [0.0].as_mut_ptr()), 3);
+    }
+}
+
+#[test]
+fn c_layer_fmu_state_serialize_round_trip() {
+    unsafe {
+        let guid = CString::new(Lag::GUID).unwrap();
+        let name = CString::new("c-lag").unwrap();
+        let cb = callbacks(7);
+        let c = ffi::instantiate::<Lag>(name.as_ptr(), 1, guid.as_ptr(), c"file:///tmp/res/".as_ptr(), &cb, 0, 1);
+        assert_eq!(ffi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(ffi::enter_initialization_mode::<Lag>(c), 0);
+        assert_eq!(ffi::exit_initialization_mode::<Lag>(c), 0);
+        let vr_u = [vr::U];
+        ffi::set_real::<Lag>(c, vr_u.as_ptr(), 1, [1.0].as_ptr());
+        ffi::do_step::<Lag>(c, 0.0, 0.1, 0);
+        let mut s: *mut c_void = std::ptr::null_mut();
+        assert_eq!(ffi::get_fmu_state::<Lag>(c, &mut s), 0);
+        let mut size = 0usize;
+        assert_eq!(ffi::serialized_fmu_state_size::<Lag>(c, s, &mut size), 0);
+        let mut buf = vec![0u8; size];
+        assert_eq!(ffi::serialize_fmu_state::<Lag>(c, s, buf.as_mut_ptr(), size), 0);
+        let vr_y = [vr::Y];
+        let mut y1 = [0.0];
+        ffi::do_step::<Lag>(c, 0.1, 0.1, 0);
+        ffi::get_real::<Lag>(c, vr_y.as_ptr(), 1, y1.as_mut_ptr());
+        let mut s2: *mut c_void = std::ptr::null_mut();
+        assert_eq!(ffi::deserialize_fmu_state::<Lag>(c, buf.as_ptr(), size, &mut s2), 0);
+        assert_eq!(ffi::set_fmu_state::<Lag>(c, s2), 0);
+        let mut y2 = [0.0];
+        ffi::do_step::<Lag>(c, 0.1, 0.1, 0);
+        ffi::get_real::<Lag>(c, vr_y.as_ptr(), 1, y2.as_mut_ptr());
+        assert_eq!(y1, y2);
+        assert_eq!(ffi::free_fmu_state::<Lag>(c, &mut s), 0);
+        assert_eq!(ffi::free_fmu_state::<Lag>(c, &mut s2), 0);
+        assert!(s.is_null() && s2.is_null());
+        // status family
+        let mut t = 0.0;
+        assert_eq!(ffi::get_real_status::<Lag>(c, 2, &mut t), 0);
+        assert!((t - 0.2).abs() < 1e-12);
+        let mut b = 1;
+        assert_eq!(ffi::get_boolean_status::<Lag>(c, 3, &mut b), 0);
+        assert_eq!(b, 0);
+        let mut st = 0;
+        assert_eq!(ffi::get_status::<Lag>(c, 0, &mut st), Status::Discard as c_int);
+        // string get
+        let vr_l = [vr::LABEL];
+        let mut p: *const c_char = std::ptr::null();
+        assert_eq!(ffi::get_string::<Lag>(c, vr_l.as_ptr(), 1, &mut p), 0);
+        assert_eq!(CStr::from_ptr(p).to_str().unwrap(), "lag");
+        assert_eq!(ffi::terminate::<Lag>(c), 0);
+        assert_eq!(ffi::terminate::<Lag>(c), 3, "terminate twice");
+        ffi::free_instance::<Lag>(c);
+    }
+}
