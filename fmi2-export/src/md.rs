@@ -572,3 +572,21 @@ pub fn check_variable_table(vars: &[Variable]) -> Result<(), Vec<String>> {
         Err(errs)
     }
 }
+
+/// For each model crate's tests: the Rust table is consistent and the committed XML file
+/// agrees with it. Panics with every difference, one per line.
+pub fn assert_matches_file<M: Model>(path: &std::path::Path) {
+    if let Err(errs) = check_variable_table(M::VARIABLES) {
+        panic!("the Rust variable table of {} is inconsistent:\n  {}", M::MODEL_IDENTIFIER, errs.join("\n  "));
+    }
+    let xml = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    if let Err(errs) = check_model_description::<M>(&xml) {
+        panic!(
+            "{} differs from the Rust model {}:\n  {}\n(`cargo xtask md-draft {}` prints what the Rust side declares)",
+            path.display(),
+            M::MODEL_IDENTIFIER,
+            errs.join("\n  "),
+            M::MODEL_IDENTIFIER
+        );
+    }
+}

@@ -1,0 +1,394 @@
+//! Flywheel clutch engagement logic (thesis sections 3.5.1.1, 4.5.2, 5.4.1, 5.6, 6.2.2.2;
+//! Tables 3.2 and 4.5; Figures 3.28-3.32, 3.38, 4.18-4.19, 5.28).
+//!
+//! Every logic returns a decision value in [0, 1]; the controller compares it with
+//! `clutch_threshold`. The flywheel speed is multiplied by FAVSF (K5, chapter 5) before any
+//! comparison.
+//!
+//! ## Reading of the printed tables
+//! Both tables print a split header cell, "Crank Vel / Fly Vel" (Table 4.5) and
+//! "Flywheel Knee Ang Vel" (Table 3.2). Read with the first name labelling the columns and
+//! the second the rows, both tables agree exactly with the thesis's own prose ("engage when
+//! the crank is above the reference and the flywheel slower, or below the reference and
+//! the flywheel faster"; Table 3.2: "On if Err=Pos" exactly where the flywheel is faster
+//! than the knee). Read the other way, Table 4.5 contradicts the prose in four cells
+//! (e.g. crank VerySlow, flywheel Slow = Off although the flywheel could assist). So:
+//! Table 4.5 rows = flywheel speed, columns = crank speed; Table 3.2 rows = knee speed,
+//! columns = flywheel speed. With that reading Table 4.5 is the Boolean rule with the
+//! reference between the Slow and Fast sets, so the crank and flywheel sets are placed
+//! relative to the cadence reference (see [`ClutchSets`]).
+
+use crate::fuzzy::{sigma_for_half_overlap, AndOp, FuzzyInput, Mf, RuleBase, Sugeno, ANY};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{PI, TAU};
+
+/// `clutch_logic` parameter values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ClutchLogic {
+    Off = 0,
+    /// Chapter 3 scenario II and chapter 5: Boolean logic on crank and flywheel speed.
+    BooleanCrank = 1,
+    /// Chapter 4 (and 5.6, 6): Sugeno logic on crank and flywheel speed, Table 4.5.
+    FuzzyCrank = 2,
+    /// Chapter 3 scenario I: Sugeno logic on knee speed, flywheel speed, tracking-error
+    /// sign and crank side, Table 3.2.
+    FuzzyKnee = 3,
+}
+
+impl ClutchLogic {
+    pub fn from_int(v: i32) -> Option<Self> {
+        match v {
+            0 => Some(Self::Off),
+            1 => Some(Self::BooleanCrank),
+            2 => Some(Self::FuzzyCrank),
+            3 => Some(Self::FuzzyKnee),
+            _ => None,
+        }
+    }
+}
+
+/// Speed terms, as set indices: VerySlow, Slow, Fast, VeryFast (Table 4.5) =
+/// Low, Med, Fast, V.Fast (Table 3.2).
+pub const SPEED_TERMS_4_5: [&str; 4] = ["VerySlow", "Slow", "Fast", "VeryFast"];
+pub const SPEED_TERMS_3_2: [&str; 4] = ["Low", "Med", "Fast", "V.Fast"];
+
+/// Thesis Table 4.5, `TABLE_4_5[flywheel][crank]` (true = On), as printed with rows read as
+/// the flywheel speed and columns as the crank speed (module docs).
+pub const TABLE_4_5: [[bool; 4]; 4] = [
+    // crank:  VS     S      F      VF        flywheel:
+    [false, false, true, true],  // VerySlow
+    [true, false, true, true],   // Slow
+    [true, true, false, true],   // Fast
+    [true, true, false, false],  // VeryFast
+];
+
+/// A cell of Table 3.2.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum KneeCell {
+    Off,
+    /// On if the tracking error is positive (assist needed).
+    OnIfPos,
+    /// On if the tracking error is negative (surplus energy, brake).
+    OnIfNeg,
+}
+
+/// Thesis Table 3.2, `TABLE_3_2[knee][flywheel]`, as printed (rows knee speed, columns
+/// flywheel speed). The 16 cells; every combination not "On" is an explicit Off rule
+/// (consequent 0), as a Sugeno weighted average needs.
+pub const TABLE_3_2: [[KneeCell; 4]; 4] = {
+    use KneeCell::*;
+    [
+        // flywheel: Low      Med      Fast     V.Fast     knee:
+        [Off, OnIfPos, OnIfPos, OnIfPos],     // Low
+        [OnIfNeg, Off, OnIfPos, OnIfPos],     // Med
+        [OnIfNeg, OnIfNeg, Off, OnIfPos],     // Fast
+        [OnIfNeg, OnIfNeg, OnIfNeg, Off],     // V.Fast
+    ]
+};
+
+/// Chapter 3 scenario II / chapter 5 Boolean logic (Figure 3.38): engage when the crank is
+/// above the reference and the scaled flywheel slower than the crank (brake), or the crank
+/// below the reference and the scaled flywheel faster (assist). Returns 1 or 0.
+#[inline]
+pub fn boolean_crank(crank_speed: f64, flywheel_scaled: f64, reference: f64) -> f64 {
+    let brake = crank_speed > reference && flywheel_scaled < crank_speed;
+    let assist = crank_speed < reference && flywheel_scaled > crank_speed;
+    if brake || assist {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// Membership-function parameters of the clutch logics (Figures 3.29-3.32, 4.19, 6.6 are
+/// not reproduced in the text; these are the documented choices).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClutchSets {
+    /// Fuzzy crank logic: distance between neighbouring set centres (rad/s). The four
+    /// modified-Gaussian sets VerySlow, Slow, Fast, VeryFast are centred at
+    /// reference + (-1.5, -0.5, 0.5, 1.5) * spacing, each Gaussian flank with the sigma
+    /// that makes neighbours cross at 0.5 (50 % overlap); VerySlow and VeryFast are open
+    /// shoulders. Default 5 rpm.
+    pub spacing: f64,
+    /// Fuzzy knee logic: the four Gaussian sets Low..V.Fast are equally spaced over
+    /// [0, speed_max] (rad/s) with 50 % overlap; |knee speed| and the scaled flywheel
+    /// speed are saturated into that range. Default 6 rad/s.
+    pub knee_speed_max: f64,
+    /// Fuzzy knee logic: the PI-shaped error sets Neg and Pos cross at 0.5 at zero error
+    /// and are fully on beyond -/+ this (rad). Default 2 deg.
+    pub knee_error_width: f64,
+    /// Fuzzy knee logic: centre of the PI-shaped Right set on the crank angle (rad); Left
+    /// is centred 180 deg later. Each is 1 over +-45 deg about its centre and falls to 0 at
+    /// +-135 deg, so they cross at 0.5 90 deg from each centre (50 % overlap). Default
+    /// 90 deg (right pedal at the top, mid-push).
+    pub knee_right_centre: f64,
+}
+
+impl Default for ClutchSets {
+    fn default() -> Self {
+        ClutchSets {
+            spacing: 5.0 * PI / 30.0,
+            knee_speed_max: 6.0,
+            knee_error_width: 2.0f64.to_radians(),
+            knee_right_centre: 90.0f64.to_radians(),
+        }
+    }
+}
+
+impl ClutchSets {
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |n: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{n} = {v} is invalid: must be > 0"))
+            }
+        };
+        pos("clutch_mf_spacing", self.spacing)?;
+        pos("knee_logic_speed_max", self.knee_speed_max)?;
+        pos("knee_logic_error_width", self.knee_error_width)?;
+        if !(self.knee_right_centre.is_finite() && (0.0..TAU).contains(&self.knee_right_centre)) {
+            return Err(format!(
+                "knee_logic_right_centre = {} rad is outside [0, 2 pi)",
+                self.knee_right_centre
+            ));
+        }
+        Ok(())
+    }
+
+    /// The four crank/flywheel sets on speed relative to the reference (rad/s).
+    pub fn crank_speed_sets(&self) -> FuzzyInput {
+        let d = self.spacing;
+        let s = sigma_for_half_overlap(d);
+        let c = [-1.5 * d, -0.5 * d, 0.5 * d, 1.5 * d];
+        FuzzyInput::new(
+            &[
+                Mf::ModifiedGaussian { left_sigma: s, left_centre: f64::NEG_INFINITY, right_sigma: s, right_centre: c[0] },
+                Mf::ModifiedGaussian { left_sigma: s, left_centre: c[1], right_sigma: s, right_centre: c[1] },
+                Mf::ModifiedGaussian { left_sigma: s, left_centre: c[2], right_sigma: s, right_centre: c[2] },
+                Mf::ModifiedGaussian { left_sigma: s, left_centre: c[3], right_sigma: s, right_centre: f64::INFINITY },
+            ],
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+        )
+    }
+
+    pub fn knee_speed_sets(&self) -> FuzzyInput {
+        FuzzyInput::gaussian_partition(4, 0.0, self.knee_speed_max)
+    }
+
+    pub fn error_sets(&self) -> FuzzyInput {
+        let w = self.knee_error_width;
+        let inf = f64::INFINITY;
+        FuzzyInput::new(
+            &[Mf::PiShaped { a: -inf, b: -inf, c: -w, d: w }, Mf::PiShaped { a: -w, b: w, c: inf, d: inf }],
+            -inf,
+            inf,
+        )
+    }
+
+    pub fn side_sets(&self) -> FuzzyInput {
+        let q = 45.0f64.to_radians();
+        let pi_set = |c: f64| Mf::PiShaped { a: c - 3.0 * q, b: c - q, c: c + q, d: c + 3.0 * q };
+        FuzzyInput::new(
+            &[pi_set(self.knee_right_centre), pi_set(self.knee_right_centre + PI)],
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+        )
+        .periodic(TAU)
+    }
+}
+
+/// Indices of the fuzzy-crank inputs.
+pub const FC_CRANK: usize = 0;
+pub const FC_FLYWHEEL: usize = 1;
+
+/// The chapter-4 Sugeno logic: inputs (crank speed - reference, scaled flywheel speed -
+/// reference), four modified-Gaussian sets each, the 16 rules of `table`
+/// (`table[flywheel][crank]`), consequents Off = 0 and On = 1, product AND, weighted
+/// average (eq. A.9).
+pub fn fuzzy_crank_system(sets: &ClutchSets, table: &[[bool; 4]; 4]) -> Sugeno {
+    let v = sets.crank_speed_sets();
+    let mut base = RuleBase::new(&[v, v], AndOp::Product);
+    for (f, row) in table.iter().enumerate() {
+        for (c, &on) in row.iter().enumerate() {
+            base.add_rule(&[c as u8, f as u8], on as u8, 2).expect("16 rules fit");
+        }
+    }
+    Sugeno::new(base, &[0.0, 1.0])
+}
+
+/// Indices of the fuzzy-knee inputs.
+pub const FK_CRANK_ANGLE: usize = 0;
+pub const FK_FLYWHEEL: usize = 1;
+pub const FK_RIGHT_KNEE_SPEED: usize = 2;
+pub const FK_RIGHT_ERROR: usize = 3;
+pub const FK_LEFT_KNEE_SPEED: usize = 4;
+pub const FK_LEFT_ERROR: usize = 5;
+
+/// The chapter-3 scenario-I Sugeno logic (Figure 3.28) for both legs in one system: inputs
+/// crank angle (Right/Left PI-shaped sets select the leg, the thesis's "crank angle is used
+/// to differentiate between" the two engagement blocks), scaled flywheel speed, and per
+/// leg |knee speed| and tracking error (knee angle - reference, rad; positive = behind in
+/// push, assist needed). For each side, knee set, flywheel set and error sign one rule
+/// (2 x 4 x 4 x 2 = 64), consequent On (1) where `table` says so for that error sign, else
+/// Off (0). Product AND, weighted average.
+pub fn fuzzy_knee_system(sets: &ClutchSets, table: &[[KneeCell; 4]; 4]) -> Sugeno {
+    let speeds = sets.knee_speed_sets();
+    let inputs = [sets.side_sets(), speeds, speeds, sets.error_sets(), speeds, sets.error_sets()];
+    let mut base = RuleBase::new(&inputs, AndOp::Product);
+    for side in 0..2u8 {
+        for (k, row) in table.iter().enumerate() {
+            for (f, &cell) in row.iter().enumerate() {
+                for err in 0..2u8 {
+                    let on = match cell {
+                        KneeCell::Off => false,
+                        KneeCell::OnIfPos => err == 1,
+                        KneeCell::OnIfNeg => err == 0,
+                    };
+                    let (kr, er, kl, el) =
+                        if side == 0 { (k as u8, err, ANY, ANY) } else { (ANY, ANY, k as u8, err) };
+                    base.add_rule(&[side, f as u8, kr, er, kl, el], on as u8, 2).expect("64 rules fit");
+                }
+            }
+        }
+    }
+    Sugeno::new(base, &[0.0, 1.0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_abs_diff_eq;
+
+    #[test]
+    fn boolean_truth_table_four_quadrants() {
+        let r = 3.665;
+        // crank above reference x flywheel slower / faster
+        assert_eq!(boolean_crank(r + 0.5, r, r), 1.0); // above, slower: brake
+        assert_eq!(boolean_crank(r + 0.5, r + 1.0, r), 0.0); // above, faster: no
+        assert_eq!(boolean_crank(r - 0.5, r - 1.0, r), 0.0); // below, slower: no
+        assert_eq!(boolean_crank(r - 0.5, r, r), 1.0); // below, faster: assist
+        // Equal speeds (locked rigid clutch) or crank at the reference: release.
+        assert_eq!(boolean_crank(r + 0.5, r + 0.5, r), 0.0);
+        assert_eq!(boolean_crank(r, 0.0, r), 0.0);
+    }
+
+    #[test]
+    fn crank_sets_overlap_by_half() {
+        let s = ClutchSets::default();
+        let v = s.crank_speed_sets();
+        let mut mu = [0.0; crate::fuzzy::MAX_SETS];
+        for k in 0..3 {
+            let mid = (-1.0 + k as f64) * s.spacing;
+            v.fuzzify(mid, &mut mu);
+            assert_abs_diff_eq!(mu[k], 0.5, epsilon = 1e-12);
+            assert_abs_diff_eq!(mu[k + 1], 0.5, epsilon = 1e-12);
+        }
+        // Shoulders stay at 1 far out.
+        v.fuzzify(-100.0, &mut mu);
+        assert_eq!(mu[0], 1.0);
+        v.fuzzify(100.0, &mut mu);
+        assert_eq!(mu[3], 1.0);
+        // Knee-logic speed and side sets too.
+        let k = s.knee_speed_sets();
+        k.fuzzify(1.0, &mut mu);
+        assert_abs_diff_eq!(mu[0], 0.5, epsilon = 1e-12);
+        assert_abs_diff_eq!(mu[1], 0.5, epsilon = 1e-12);
+        let e = s.error_sets();
+        e.fuzzify(0.0, &mut mu);
+        assert_abs_diff_eq!(mu[0], 0.5, epsilon = 1e-12);
+        assert_abs_diff_eq!(mu[1], 0.5, epsilon = 1e-12);
+        let side = s.side_sets();
+        for deg in [0.0f64, 180.0, 360.0] {
+            side.fuzzify(deg.to_radians(), &mut mu);
+            assert_abs_diff_eq!(mu[0], 0.5, epsilon = 1e-12);
+            assert_abs_diff_eq!(mu[1], 0.5, epsilon = 1e-12);
+        }
+        side.fuzzify(90f64.to_radians(), &mut mu);
+        assert_eq!((mu[0], mu[1]), (1.0, 0.0));
+        side.fuzzify(270f64.to_radians(), &mut mu);
+        assert_eq!((mu[0], mu[1]), (0.0, 1.0));
+    }
+
+    #[test]
+    fn table_4_5_agrees_with_the_boolean_rule() {
+        // Crank sets VS, S lie below the reference, F, VF above; compare set orders.
+        for (f, row) in TABLE_4_5.iter().enumerate() {
+            for (c, &on) in row.iter().enumerate() {
+                let above = c >= 2;
+                let expect = (above && f < c) || (!above && f > c);
+                assert_eq!(on, expect, "flywheel {f} crank {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn fuzzy_crank_reproduces_table_4_5_at_set_centres() {
+        let sets = ClutchSets::default();
+        let sys = fuzzy_crank_system(&sets, &TABLE_4_5);
+        let v = sets.crank_speed_sets();
+        for (f, row) in TABLE_4_5.iter().enumerate() {
+            for (c, &on) in row.iter().enumerate() {
+                let x = [v.sets[c].centre(), v.sets[f].centre()];
+                let d = sys.eval(&x);
+                if on {
+                    assert!(d > 0.75, "{} crank / {} flywheel: {d}", SPEED_TERMS_4_5[c], SPEED_TERMS_4_5[f]);
+                } else {
+                    assert!(d < 0.25, "{} crank / {} flywheel: {d}", SPEED_TERMS_4_5[c], SPEED_TERMS_4_5[f]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fuzzy_knee_reproduces_table_3_2_at_set_centres() {
+        let sets = ClutchSets::default();
+        let sys = fuzzy_knee_system(&sets, &TABLE_3_2);
+        let speeds = sets.knee_speed_sets();
+        let w = sets.knee_error_width;
+        for (side, angle) in [(0usize, sets.knee_right_centre), (1, sets.knee_right_centre + PI)] {
+            for (k, row) in TABLE_3_2.iter().enumerate() {
+                for (f, &cell) in row.iter().enumerate() {
+                    for (err, e) in [(0u8, -2.0 * w), (1, 2.0 * w)] {
+                        let mut x = [0.0; 6];
+                        x[FK_CRANK_ANGLE] = angle;
+                        x[FK_FLYWHEEL] = speeds.sets[f].centre();
+                        // The selected leg at the set centre; the other leg's inputs are
+                        // set to the opposite case to show they are ignored.
+                        let (ks, es, ko, eo) = if side == 0 {
+                            (FK_RIGHT_KNEE_SPEED, FK_RIGHT_ERROR, FK_LEFT_KNEE_SPEED, FK_LEFT_ERROR)
+                        } else {
+                            (FK_LEFT_KNEE_SPEED, FK_LEFT_ERROR, FK_RIGHT_KNEE_SPEED, FK_RIGHT_ERROR)
+                        };
+                        x[ks] = speeds.sets[k].centre();
+                        x[es] = e;
+                        x[ko] = speeds.sets[(k + 2) % 4].centre();
+                        x[eo] = -e;
+                        let on = match cell {
+                            KneeCell::Off => false,
+                            KneeCell::OnIfPos => err == 1,
+                            KneeCell::OnIfNeg => err == 0,
+                        };
+                        let d = sys.eval(&x);
+                        if on {
+                            assert!(d > 0.75, "side {side} knee {k} fly {f} err {err}: {d}");
+                        } else {
+                            assert!(d < 0.25, "side {side} knee {k} fly {f} err {err}: {d}");
+                        }
+                    }
+                }
+            }
+        }
+        // Negative knee speeds (extension) are compared by magnitude by the caller; the
+        // flywheel-vs-knee ordering also holds off centre.
+        let mut x = [0.0; 6];
+        x[FK_CRANK_ANGLE] = sets.knee_right_centre;
+        x[FK_FLYWHEEL] = 5.0;
+        x[FK_RIGHT_KNEE_SPEED] = 1.0;
+        x[FK_RIGHT_ERROR] = 1.0;
+        assert!(sys.eval(&x) > 0.9);
+        x[FK_RIGHT_ERROR] = -1.0;
+        assert!(sys.eval(&x) < 0.1);
+    }
+}

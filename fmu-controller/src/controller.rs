@@ -1,0 +1,570 @@
+//! The sampled controller: reference, stimulation law and phases per leg, clutch logic with
+//! threshold, activation time, hysteresis and minimum dwell (SPEC section 6).
+//!
+//! ## Sign conventions
+//! - Cadence mode (chapters 4-6): `cadence_error` e = reference - crank speed (rad/s),
+//!   positive when the crank is too slow (the thesis: "crank faster than required, i.e.
+//!   the tracking error is negative"). Push uses e; resist uses -e, so the resist law
+//!   stimulates (brakes) when the crank runs ahead of the reference.
+//! - Knee-trajectory mode (chapter 3): `*_tracking_error` e = knee angle - knee reference
+//!   (rad, flexion positive), positive when the knee is more flexed than its reference.
+//!   The quadriceps extend the knee (reduce flexion), so push stimulates more when e > 0.
+//!   Resist uses the same e: a resist window sits where the knee flexes (the quadriceps
+//!   can only brake there), and there a knee more flexed than its reference means the
+//!   crank runs ahead, so e > 0 again calls for braking stimulation.
+//! - The laws see errors in degrees (deg/s in cadence mode) and rates per second.
+//!
+//! ## Sampling
+//! Tick k happens at t0 + k * sample_period (k an integer counter, so long runs do not
+//! drift); tick 0 runs in `initialize`. A communication step (t, t + h] runs every tick
+//! whose time lies in it (with a tolerance of 1e-9 sample periods), using the inputs the
+//! importer set for that step. A step that is not a multiple of the period runs the ticks
+//! that fall inside it (possibly none) and the outputs hold the last tick's values
+//! (zero-order hold), so the tick times never depend on the step size.
+
+use crate::clutch::{self, ClutchLogic, ClutchSets};
+use crate::fuzzy::{Mamdani, Sugeno};
+use crate::phases::{Leg, Phase, PhasePlan, Window};
+use crate::stimulation::{pd_fuzzy_system, ErrorRate, FuzzyGains, Pid, PidGains, TABLE_4_4};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// `reference_mode` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ReferenceMode {
+    KneeTrajectory = 1,
+    Cadence = 2,
+}
+
+/// `law` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Law {
+    Pid = 1,
+    Fuzzy = 2,
+}
+
+/// Every controller parameter. `Default` = the thesis's values: chapter 6's Table 6.1
+/// (the MOGA solution the thesis selected: K1..K9, K11) for the cadence fuzzy push law and
+/// the clutch, section 3.3.1's PID gains.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerParams {
+    /// Controller sample period (s); the thesis samples at 200 Hz.
+    pub sample_period: f64,
+    pub reference_mode: ReferenceMode,
+    pub law: Law,
+    /// Cadence reference (rad/s), 35 rpm.
+    pub cadence_reference: f64,
+    /// Take the cadence reference from the `cadence_reference_signal` input instead.
+    pub cadence_reference_from_input: bool,
+    /// Saturation of the pulse width (us).
+    pub pulse_width_max: f64,
+    /// Push window on the leg's own crank angle (K8, K9): Table 6.1 [9.8227, 122.2180] deg.
+    pub push: Window,
+    /// Resist window, if enabled. Not printed in the thesis (Figures 3.4, 3.5 only):
+    /// default [300, 350) deg, where the knee flexes and the other leg rests.
+    pub resist: Option<Window>,
+    /// Resist window kept while resist is disabled (so the parameter round-trips).
+    pub resist_window: Window,
+    pub push_fuzzy: FuzzyGains,
+    pub resist_fuzzy: FuzzyGains,
+    pub push_pid: PidGains,
+    pub resist_pid: PidGains,
+    /// Time constant of the derivative filter on the error rate (s), used by both laws.
+    pub derivative_filter_time: f64,
+    pub clutch_logic: ClutchLogic,
+    /// FAVSF, K5: flywheel speed scaling before comparison. Table 6.1: 0.3201.
+    pub favsf: f64,
+    /// K11: the clutch logic acts only from this time after the start (s). Table 6.1.
+    pub clutch_activation_time: f64,
+    /// The clutch engages when the decision value exceeds this.
+    pub clutch_threshold: f64,
+    /// Hold each clutch decision at least this long (s); 0 = the thesis.
+    pub clutch_min_dwell: f64,
+    /// Speed hysteresis of the crank logics (rad/s), 0 = the thesis; see [`Controller`].
+    pub clutch_hysteresis: f64,
+    pub clutch_sets: ClutchSets,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        ControllerParams {
+            sample_period: 0.005,
+            reference_mode: ReferenceMode::Cadence,
+            law: Law::Fuzzy,
+            cadence_reference: 35.0 * PI / 30.0,
+            cadence_reference_from_input: false,
+            pulse_width_max: 500.0,
+            push: Window::deg(9.8227, 122.2180),
+            resist: None,
+            resist_window: Window::deg(300.0, 350.0),
+            push_fuzzy: FuzzyGains::TABLE_6_1,
+            // Not printed for chapters 4-6: the push input/output gains, no reference pulse
+            // width and a one-sided output (stimulate only to brake).
+            resist_fuzzy: FuzzyGains { k4: 0.0, k6: 0.0, k7: 1.0, ..FuzzyGains::TABLE_6_1 },
+            push_pid: PidGains::PID_1_4,
+            resist_pid: PidGains::PID_2_3,
+            derivative_filter_time: 0.01,
+            clutch_logic: ClutchLogic::FuzzyCrank,
+            favsf: 0.3201,
+            clutch_activation_time: 1.6429,
+            clutch_threshold: 0.5,
+            clutch_min_dwell: 0.0,
+            clutch_hysteresis: 0.0,
+            clutch_sets: ClutchSets::default(),
+        }
+    }
+}
+
+fn check(name: &str, v: f64, ok: bool, range: &str) -> Result<(), String> {
+    if v.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(format!("{name} = {v} is invalid: must be {range}"))
+    }
+}
+
+impl ControllerParams {
+    pub fn validate(&self) -> Result<(), String> {
+        let ts = self.sample_period;
+        check("sample_period", ts, ts > 0.0 && ts <= 1.0, "in (0, 1] s")?;
+        let r = self.cadence_reference;
+        check("cadence_reference", r, r >= 0.0, ">= 0 rad/s")?;
+        let m = self.pulse_width_max;
+        check("pulse_width_max", m, m > 0.0, "> 0 us")?;
+        PhasePlan { push: self.push, resist: self.resist }.validate()?;
+        if self.resist.is_none() {
+            self.resist_window.validate("resist")?;
+        }
+        self.push_fuzzy.validate("")?;
+        self.resist_fuzzy.validate("resist_")?;
+        self.push_pid.validate("push_")?;
+        self.resist_pid.validate("resist_")?;
+        let tf = self.derivative_filter_time;
+        check("derivative_filter_time", tf, tf >= 0.0, ">= 0 s")?;
+        check("favsf", self.favsf, self.favsf > 0.0, "> 0")?;
+        let ta = self.clutch_activation_time;
+        check("clutch_activation_time", ta, ta >= 0.0, ">= 0 s")?;
+        let th = self.clutch_threshold;
+        check("clutch_threshold", th, (0.0..1.0).contains(&th), "in [0, 1)")?;
+        let d = self.clutch_min_dwell;
+        check("clutch_min_dwell", d, d >= 0.0, ">= 0 s")?;
+        let h = self.clutch_hysteresis;
+        check("clutch_hysteresis", h, h >= 0.0, ">= 0 rad/s")?;
+        self.clutch_sets.validate()
+    }
+
+    pub fn phase_plan(&self) -> PhasePlan {
+        PhasePlan { push: self.push, resist: self.resist }
+    }
+
+    /// Minimum dwell in ticks (a dwell that is not a whole number of ticks rounds up).
+    pub fn dwell_ticks(&self) -> i64 {
+        (self.clutch_min_dwell / self.sample_period - 1e-9).ceil().max(0.0) as i64
+    }
+}
+
+/// What the controller reads each tick (SI units).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub crank_angle: f64,
+    pub crank_speed: f64,
+    pub flywheel_speed: f64,
+    /// [right, left]
+    pub knee_angle: [f64; 2],
+    pub knee_speed: [f64; 2],
+    pub knee_reference: [f64; 2],
+    /// Used when `cadence_reference_from_input`.
+    pub cadence_reference_signal: f64,
+}
+
+/// What the controller produces each tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// [right, left], us, saturated to [0, pulse_width_max].
+    pub pulse_width: [f64; 2],
+    /// The law's output before saturation (0 in rest).
+    pub unsaturated_pulse_width: [f64; 2],
+    pub phase: [Phase; 2],
+    pub clutch_command: bool,
+    /// Decision value of the clutch logic before the threshold (0..1).
+    pub clutch_decision: f64,
+    /// reference - crank speed (rad/s).
+    pub cadence_error: f64,
+    /// knee angle - knee reference (rad), [right, left].
+    pub tracking_error: [f64; 2],
+    /// favsf * flywheel speed (rad/s).
+    pub flywheel_speed_scaled: f64,
+    /// The clutch logic is past its activation time.
+    pub clutch_active: bool,
+}
+
+/// Per-leg controller state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct LegState {
+    rate: ErrorRate,
+    push_pid: Pid,
+    resist_pid: Pid,
+}
+
+/// Controller state and the inference systems built from the parameters.
+///
+/// Clutch hysteresis h (crank logics): while engaged, the logic sees the crank speed moved
+/// by b*h and the scaled flywheel speed by -b*h, where b = +1 if it engaged to brake (crank
+/// above the reference at engagement) and -1 to assist. A locked rigid clutch (equal
+/// speeds) then holds until the crank has come back h past the reference, instead of
+/// releasing at the next tick. The knee logic ignores h. Minimum dwell: after a change of
+/// the command, the next change waits `dwell_ticks` ticks. Before the activation time the
+/// command is off and the dwell clock does not run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    pub params: ControllerParams,
+    flc: Mamdani,
+    crank_logic: Sugeno,
+    knee_logic: Sugeno,
+    legs: [LegState; 2],
+    engaged: bool,
+    branch: f64,
+    last_change_tick: i64,
+    /// Ticks run so far (tick k at t0 + k Ts); the next tick is `ticks`.
+    ticks: i64,
+    t0: f64,
+    out: Outputs,
+}
+
+impl Controller {
+    /// Validate `params` and build the inference systems.
+    pub fn new(params: ControllerParams, t0: f64) -> Result<Self, String> {
+        params.validate()?;
+        Ok(Controller {
+            params,
+            flc: pd_fuzzy_system(&TABLE_4_4),
+            crank_logic: clutch::fuzzy_crank_system(&params.clutch_sets, &clutch::TABLE_4_5),
+            knee_logic: clutch::fuzzy_knee_system(&params.clutch_sets, &clutch::TABLE_3_2),
+            legs: [LegState::default(); 2],
+            engaged: false,
+            branch: 0.0,
+            last_change_tick: i64::MIN / 2,
+            ticks: 0,
+            t0,
+            out: Outputs::default(),
+        })
+    }
+
+    /// Change the tunable cadence reference between steps.
+    pub fn set_cadence_reference(&mut self, r: f64) -> Result<(), String> {
+        check("cadence_reference", r, r >= 0.0, ">= 0 rad/s")?;
+        self.params.cadence_reference = r;
+        Ok(())
+    }
+
+    pub fn outputs(&self) -> &Outputs {
+        &self.out
+    }
+
+    /// Ticks run so far.
+    pub fn ticks(&self) -> i64 {
+        self.ticks
+    }
+
+    /// Time of tick k.
+    pub fn tick_time(&self, k: i64) -> f64 {
+        self.t0 + k as f64 * self.params.sample_period
+    }
+
+    /// Run every tick up to time `t_end` (inclusive within 1e-9 periods) with `inp`.
+    /// Returns the number of ticks run.
+    pub fn advance_to(&mut self, t_end: f64, inp: &Inputs) -> i64 {
+        let last = ((t_end - self.t0) / self.params.sample_period + 1e-9).floor() as i64;
+        let mut n = 0;
+        while self.ticks <= last {
+            self.tick(inp);
+            n += 1;
+        }
+        n
+    }
+
+    /// One controller tick at time t0 + ticks * Ts.
+    pub fn tick(&mut self, inp: &Inputs) -> &Outputs {
+        let p = &self.params;
+        let k = self.ticks;
+        let t = self.t0 + k as f64 * p.sample_period;
+        let ts = p.sample_period;
+        let reference = if p.cadence_reference_from_input { inp.cadence_reference_signal } else { p.cadence_reference };
+        let cadence_error = reference - inp.crank_speed;
+        let tracking = [
+            inp.knee_angle[0] - inp.knee_reference[0],
+            inp.knee_angle[1] - inp.knee_reference[1],
+        ];
+        let plan = p.phase_plan();
+        let mut out = Outputs { cadence_error, tracking_error: tracking, ..Outputs::default() };
+        for (i, leg) in [Leg::Right, Leg::Left].into_iter().enumerate() {
+            // Error in degrees (knee) or deg/s (cadence), as the thesis's gains expect.
+            let e = match p.reference_mode {
+                ReferenceMode::KneeTrajectory => tracking[i],
+                ReferenceMode::Cadence => cadence_error,
+            }
+            .to_degrees();
+            let st = &mut self.legs[i];
+            let de = st.rate.update(e, ts, p.derivative_filter_time);
+            let phase = plan.leg_phase(inp.crank_angle, leg);
+            // Resist: braking error (see module docs).
+            let sign = match p.reference_mode {
+                ReferenceMode::KneeTrajectory => 1.0,
+                ReferenceMode::Cadence => -1.0,
+            };
+            let u = match (phase, p.law) {
+                (Phase::Rest, _) => 0.0,
+                (Phase::Push, Law::Fuzzy) => p.push_fuzzy.apply(&self.flc, e, de),
+                (Phase::Resist, Law::Fuzzy) => p.resist_fuzzy.apply(&self.flc, sign * e, sign * de),
+                (Phase::Push, Law::Pid) => st.push_pid.update(&p.push_pid, e, de, ts, 0.0, p.pulse_width_max).1,
+                (Phase::Resist, Law::Pid) => {
+                    st.resist_pid.update(&p.resist_pid, sign * e, sign * de, ts, 0.0, p.pulse_width_max).1
+                }
+            };
+            out.phase[i] = phase;
+            out.unsaturated_pulse_width[i] = u;
+            out.pulse_width[i] = u.clamp(0.0, p.pulse_width_max);
+        }
+
+        // Clutch.
+        let fly = p.favsf * inp.flywheel_speed;
+        out.flywheel_speed_scaled = fly;
+        let (hc, hf) = if self.engaged {
+            (self.branch * p.clutch_hysteresis, -self.branch * p.clutch_hysteresis)
+        } else {
+            (0.0, 0.0)
+        };
+        let decision = match p.clutch_logic {
+            ClutchLogic::Off => 0.0,
+            ClutchLogic::BooleanCrank => clutch::boolean_crank(inp.crank_speed + hc, fly + hf, reference),
+            ClutchLogic::FuzzyCrank => {
+                self.crank_logic.eval(&[inp.crank_speed + hc - reference, fly + hf - reference])
+            }
+            ClutchLogic::FuzzyKnee => {
+                let mut x = [0.0; 6];
+                x[clutch::FK_CRANK_ANGLE] = inp.crank_angle;
+                x[clutch::FK_FLYWHEEL] = fly;
+                x[clutch::FK_RIGHT_KNEE_SPEED] = inp.knee_speed[0].abs();
+                x[clutch::FK_RIGHT_ERROR] = tracking[0];
+                x[clutch::FK_LEFT_KNEE_SPEED] = inp.knee_speed[1].abs();
+                x[clutch::FK_LEFT_ERROR] = tracking[1];
+                self.knee_logic.eval(&x)
+            }
+        };
+        out.clutch_decision = decision;
+        // Small tolerance so that an activation time on a tick (e.g. 2 s at 5 ms) counts.
+        let active = p.clutch_logic != ClutchLogic::Off && t - self.t0 >= p.clutch_activation_time - 1e-9 * ts;
+        out.clutch_active = active;
+        if !active {
+            self.engaged = false;
+        } else {
+            let want = decision > p.clutch_threshold;
+            if want != self.engaged && k - self.last_change_tick >= p.dwell_ticks() {
+                self.engaged = want;
+                self.last_change_tick = k;
+                if want {
+                    self.branch = if inp.crank_speed >= reference { 1.0 } else { -1.0 };
+                }
+            }
+        }
+        out.clutch_command = self.engaged;
+        self.out = out;
+        self.ticks += 1;
+        &self.out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_abs_diff_eq;
+
+    fn cadence_inputs(crank_speed: f64, fly: f64) -> Inputs {
+        Inputs { crank_angle: 1.0, crank_speed, flywheel_speed: fly, ..Inputs::default() }
+    }
+
+    #[test]
+    fn defaults_are_valid_and_the_thesis_values() {
+        let p = ControllerParams::default();
+        p.validate().unwrap();
+        assert_abs_diff_eq!(p.push.start.to_degrees(), 9.8227, epsilon = 1e-9);
+        assert_abs_diff_eq!(p.push.end.to_degrees(), 122.2180, epsilon = 1e-9);
+        assert_abs_diff_eq!(p.cadence_reference * 30.0 / PI, 35.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn invalid_parameters_name_themselves() {
+        let base = ControllerParams::default();
+        let cases: Vec<(ControllerParams, &str)> = vec![
+            (ControllerParams { sample_period: -0.005, ..base }, "sample_period"),
+            (ControllerParams { sample_period: 0.0, ..base }, "sample_period"),
+            (ControllerParams { push: Window { start: 7.0, end: 1.0 }, ..base }, "push_start"),
+            (ControllerParams { push: Window { start: 1.0, end: 1.0 }, ..base }, "zero length"),
+            (ControllerParams { push_fuzzy: FuzzyGains { k6: 0.3, k7: 0.2, ..base.push_fuzzy }, ..base }, "k6_output_min"),
+            (ControllerParams { resist: Some(Window::deg(100.0, 200.0)), ..base }, "overlaps"),
+            (ControllerParams { favsf: 0.0, ..base }, "favsf"),
+            (ControllerParams { clutch_threshold: 1.5, ..base }, "clutch_threshold"),
+            (ControllerParams { pulse_width_max: -1.0, ..base }, "pulse_width_max"),
+        ];
+        for (p, name) in cases {
+            let e = p.validate().unwrap_err();
+            assert!(e.contains(name), "{e}");
+        }
+    }
+
+    #[test]
+    fn push_law_only_in_push_and_saturates() {
+        let p = ControllerParams { clutch_logic: ClutchLogic::Off, ..Default::default() };
+        let mut c = Controller::new(p, 0.0).unwrap();
+        // Crank at 60 deg: right in push, left (240 deg) at rest.
+        let mut inp = cadence_inputs(1.0, 0.0);
+        inp.crank_angle = 60f64.to_radians();
+        let o = *c.tick(&inp);
+        assert_eq!(o.phase, [Phase::Push, Phase::Rest]);
+        assert!(o.pulse_width[0] > p.push_fuzzy.k4, "too slow -> more than K4: {}", o.pulse_width[0]);
+        assert_eq!(o.pulse_width[1], 0.0);
+        // Crank far too fast (and speeding up): clamped at K4 + K3*K6 (K6 < 0).
+        let mut c = Controller::new(p, 0.0).unwrap();
+        inp.crank_speed = 40.0;
+        c.tick(&inp);
+        inp.crank_speed = 50.0;
+        let o = *c.tick(&inp);
+        assert_abs_diff_eq!(o.pulse_width[0], p.push_fuzzy.k4 + p.push_fuzzy.k3 * p.push_fuzzy.k6, epsilon = 1e-9);
+        // PID in knee mode saturates to [0, max].
+        let p2 = ControllerParams {
+            reference_mode: ReferenceMode::KneeTrajectory,
+            law: Law::Pid,
+            clutch_logic: ClutchLogic::Off,
+            ..p
+        };
+        let mut c = Controller::new(p2, 0.0).unwrap();
+        let mut inp = cadence_inputs(3.0, 0.0);
+        inp.crank_angle = 60f64.to_radians();
+        inp.knee_angle = [1.5, 1.0];
+        inp.knee_reference = [0.5, 1.0];
+        let o = *c.tick(&inp);
+        // 1 rad = 57.3 deg behind: Kp 3.6 * 57.3 = 206 us.
+        assert_abs_diff_eq!(o.pulse_width[0], 3.6 * 1f64.to_degrees(), epsilon = 1e-9);
+        inp.knee_angle = [3.5, 1.0];
+        let o = *c.tick(&inp);
+        assert_eq!(o.pulse_width[0], 500.0);
+        // Knee less flexed than reference: no stimulation (never negative).
+        inp.knee_angle = [0.0, 1.0];
+        let o = *c.tick(&inp);
+        assert_eq!(o.pulse_width[0], 0.0);
+        assert!(o.unsaturated_pulse_width[0] < 0.0);
+    }
+
+    #[test]
+    fn resist_brakes_when_crank_runs_ahead() {
+        let p = ControllerParams { resist: Some(Window::deg(300.0, 350.0)), clutch_logic: ClutchLogic::Off, ..Default::default() };
+        let mut c = Controller::new(p, 0.0).unwrap();
+        let mut inp = cadence_inputs(p.cadence_reference + 1.0, 0.0);
+        inp.crank_angle = 320f64.to_radians();
+        let o = *c.tick(&inp);
+        assert_eq!(o.phase[0], Phase::Resist);
+        assert!(o.pulse_width[0] > 0.0);
+        let mut c = Controller::new(p, 0.0).unwrap();
+        inp.crank_speed = p.cadence_reference - 1.0;
+        let o = *c.tick(&inp);
+        assert_eq!(o.pulse_width[0], 0.0, "too slow: no braking");
+    }
+
+    #[test]
+    fn no_engagement_before_activation_time() {
+        for logic in [ClutchLogic::BooleanCrank, ClutchLogic::FuzzyCrank, ClutchLogic::FuzzyKnee] {
+            let p = ControllerParams { clutch_logic: logic, favsf: 1.0, clutch_activation_time: 2.0, ..Default::default() };
+            let mut c = Controller::new(p, 0.0).unwrap();
+            // Crank too slow, flywheel much faster, knee behind: every logic wants to assist.
+            let mut inp = cadence_inputs(p.cadence_reference - 1.5, 5.0);
+            inp.crank_angle = 90f64.to_radians();
+            inp.knee_angle = [1.0, 1.0];
+            inp.knee_reference = [0.5, 0.5];
+            inp.knee_speed = [-0.5, 0.5];
+            let mut first_on = None;
+            for k in 0..600 {
+                let o = *c.tick(&inp);
+                assert!(o.clutch_decision > 0.5, "{logic:?}: decision {}", o.clutch_decision);
+                if o.clutch_command && first_on.is_none() {
+                    first_on = Some(k);
+                }
+                if (k as f64) * 0.005 < 2.0 - 1e-9 {
+                    assert!(!o.clutch_command, "{logic:?} engaged at tick {k}");
+                }
+            }
+            assert_eq!(first_on, Some(400), "{logic:?}");
+        }
+    }
+
+    #[test]
+    fn min_dwell_holds_decisions() {
+        let p = ControllerParams {
+            clutch_logic: ClutchLogic::BooleanCrank,
+            favsf: 1.0,
+            clutch_activation_time: 0.0,
+            clutch_min_dwell: 0.02,
+            ..Default::default()
+        };
+        assert_eq!(p.dwell_ticks(), 4);
+        let mut c = Controller::new(p, 0.0).unwrap();
+        let r = p.cadence_reference;
+        let on = cadence_inputs(r - 1.0, r);
+        let off = cadence_inputs(r - 1.0, r - 2.0);
+        let mut cmds = vec![];
+        for k in 0..12 {
+            let inp = if k % 2 == 0 { on } else { off };
+            cmds.push(c.tick(&inp).clutch_command);
+        }
+        // The wish alternates every tick. Engaged at tick 0; the next change may come at
+        // tick 4, where the wish agrees, so at 5 (off); then not before 9, where the wish
+        // agrees again, so at 10 (on).
+        assert_eq!(cmds, vec![true, true, true, true, true, false, false, false, false, false, true, true]);
+    }
+
+    #[test]
+    fn hysteresis_holds_a_locked_clutch() {
+        let base = ControllerParams {
+            clutch_logic: ClutchLogic::BooleanCrank,
+            favsf: 1.0,
+            clutch_activation_time: 0.0,
+            ..Default::default()
+        };
+        let r = base.cadence_reference;
+        for (h, expect_second) in [(0.0, false), (0.2, true)] {
+            let p = ControllerParams { clutch_hysteresis: h, ..base };
+            let mut c = Controller::new(p, 0.0).unwrap();
+            // Crank above reference, flywheel slower: brake.
+            assert!(c.tick(&cadence_inputs(r + 0.5, r)).clutch_command);
+            // Locked: equal speeds.
+            assert_eq!(c.tick(&cadence_inputs(r + 0.3, r + 0.3)).clutch_command, expect_second);
+            // Crank back more than h below the reference: released either way.
+            assert!(!c.tick(&cadence_inputs(r - 0.3, r - 0.3)).clutch_command);
+        }
+    }
+
+    #[test]
+    fn ticks_follow_an_integer_clock() {
+        let p = ControllerParams { clutch_logic: ClutchLogic::Off, ..Default::default() };
+        let mut c = Controller::new(p, 0.0).unwrap();
+        let inp = cadence_inputs(3.0, 0.0);
+        assert_eq!(c.advance_to(0.0, &inp), 1); // tick 0 at t0
+        // 7 ms steps: ticks at 5, 10, 15 ... fall in (0, 7], (7, 14], (14, 21] -> 1, 1, 2 ...
+        let mut t = 0.0;
+        let mut runs = vec![];
+        for _ in 0..5 {
+            runs.push(c.advance_to(t + 0.007, &inp));
+            t += 0.007;
+        }
+        assert_eq!(runs, vec![1, 1, 2, 1, 2]);
+        // A 1 s step runs 200 ticks; 240 000 steps of 5 ms land exactly.
+        let mut c = Controller::new(p, 0.0).unwrap();
+        c.advance_to(0.0, &inp);
+        let mut n = 0;
+        for k in 0..240_000 {
+            let t_end = 0.005 * (k + 1) as f64;
+            n += c.advance_to(t_end, &inp);
+        }
+        assert_eq!(n, 240_000);
+        assert_eq!(c.ticks(), 240_001);
+    }
+}

@@ -1,0 +1,18 @@
+//! `fes_controller` model library: stimulation control and flywheel clutch logic for
+//! FES cycling (SPEC section 6; thesis chapters 3-6 and Appendix A.1-A.2).
+//!
+//! - [`fuzzy`]: the generic fuzzy-inference engine (membership functions, rule tables,
+//!   Mamdani and Sugeno inference);
+//! - [`stimulation`]: PID (eq. 3.1) and the PD-like Mamdani law (Tables 3.1, 4.4);
+//! - [`phases`]: push / resist / rest windows on each leg's own crank angle;
+//! - [`clutch`]: Boolean and Sugeno clutch logics (Tables 3.2, 4.5);
+//! - [`controller`]: parameters, the sampled controller tying them together;
+//! - [`fmu`]: the FMI 2.0 adapter.
+
+pub mod clutch;
+pub mod controller;
+pub mod fmu;
+pub mod fuzzy;
+pub mod phases;
+pub(crate) mod serde_arr;
+pub mod stimulation;

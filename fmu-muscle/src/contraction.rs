@@ -1,0 +1,117 @@
+//! Muscle contraction of the Riener model (thesis chapter 4.2.2, Figure 4.3, Table 4.3):
+//! force-length (eq. 4.7), force-velocity (eq. 4.9) and
+//! `F = F_max * a_fat * f_fl * f_fv`.
+
+use crate::activation::check;
+use serde::{Deserialize, Serialize};
+
+/// Per-muscle parameters of the Riener model (thesis Table 4.3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MuscleParams {
+    /// Calcium time constant `tau_ca` (s), eq. 4.3: RF 0.03, VS 0.04.
+    pub tau_ca: f64,
+    /// Optimal muscle length `l_opt` (m), eq. 4.7: 0.086 for both.
+    pub l_opt: f64,
+    /// Force-length shape factor `epsilon`, eq. 4.7: RF 0.4, VS 0.45.
+    pub epsilon: f64,
+    /// Integration constant `C_i` of the muscle length, eq. 4.8 (m): RF 0.11, VS 0.04 (Table
+    /// 4.3's `c_i`). Lengths here are `l = C - integral_0^phi ma(phi) dphi` over each spanned
+    /// joint from 0 (see [`crate::geometry`]).
+    pub c: f64,
+    /// Maximum shortening velocity `v_m` (m/s), eq. 4.9: RF 0.51, VS 0.48.
+    pub v_max: f64,
+    /// Maximum isometric force `F_max` (N): RF 450, VS 2340.
+    pub f_max: f64,
+}
+
+impl MuscleParams {
+    pub fn rectus_femoris() -> Self {
+        MuscleParams { tau_ca: 0.03, l_opt: 0.086, epsilon: 0.4, c: 0.11, v_max: 0.51, f_max: 450.0 }
+    }
+    pub fn vasti() -> Self {
+        MuscleParams { tau_ca: 0.04, l_opt: 0.086, epsilon: 0.45, c: 0.04, v_max: 0.48, f_max: 2340.0 }
+    }
+
+    /// Push every violated range; parameter names get `prefix` (`rf_`, `vs_`).
+    pub fn check_into(&self, prefix: &str, e: &mut Vec<String>) {
+        check(e, self.tau_ca > 0.0, &format!("{prefix}tau_ca"), self.tau_ca, "> 0 s");
+        check(e, self.l_opt > 0.0, &format!("{prefix}l_opt"), self.l_opt, "> 0 m");
+        check(e, self.epsilon > 0.0, &format!("{prefix}epsilon"), self.epsilon, "> 0");
+        check(e, self.c >= 0.0, &format!("{prefix}c"), self.c, ">= 0 m");
+        check(e, self.v_max > 0.0, &format!("{prefix}v_max"), self.v_max, "> 0 m/s");
+        check(e, self.f_max > 0.0, &format!("{prefix}f_max"), self.f_max, "> 0 N");
+    }
+
+    pub fn validate(&self, prefix: &str) -> Result<(), String> {
+        let mut e = Vec::new();
+        self.check_into(prefix, &mut e);
+        if e.is_empty() {
+            Ok(())
+        } else {
+            Err(e.join("; "))
+        }
+    }
+}
+
+/// Force-length relation, eq. 4.7: `f_fl = exp(-((l / l_opt - 1) / epsilon)^2)`.
+#[inline]
+pub fn force_length(length: f64, l_opt: f64, epsilon: f64) -> f64 {
+    let x = (length / l_opt - 1.0) / epsilon;
+    (-x * x).exp()
+}
+
+/// Force-velocity relation, eq. 4.9: `f_fv = 0.54 atan(5.69 v/|v_m| + 0.51) + 0.745`, with
+/// `v = dl/dt < 0` in shortening.
+///
+/// The printed fit gives 0.99959 at `v = 0` and -0.00022 at `v = -v_m`; it is kept as
+/// printed, but clamped at 0 for `v < -v_m` (a muscle cannot push).
+#[inline]
+pub fn force_velocity(velocity: f64, v_max: f64) -> f64 {
+    let vn = velocity / v_max.abs();
+    (0.54 * (5.69 * vn + 0.51).atan() + 0.745).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_velocity_closed_form() {
+        // = 1 at zero velocity, 0 at maximum shortening velocity (to the printed fit's 4
+        // digits), exactly the printed formula in between.
+        assert!((force_velocity(0.0, 0.51) - 1.0).abs() < 5e-4);
+        assert!((force_velocity(0.0, 0.51) - (0.54 * 0.51f64.atan() + 0.745)).abs() < 1e-15);
+        assert!(force_velocity(-0.51, 0.51).abs() < 5e-4);
+        assert_eq!(force_velocity(-2.0, 0.51), 0.0);
+        for i in -100..=300 {
+            let v = i as f64 * 0.01;
+            let expect = (0.54 * (5.69 * v / 0.48 + 0.51).atan() + 0.745).max(0.0);
+            assert!((force_velocity(v, 0.48) - expect).abs() < 1e-15);
+        }
+        // lengthening saturates at 0.745 + 0.54 pi / 2
+        assert!((force_velocity(1e6, 0.5) - (0.745 + 0.54 * std::f64::consts::FRAC_PI_2)).abs() < 1e-5);
+        // monotone
+        let mut prev = -1.0;
+        for i in -60..=300 {
+            let f = force_velocity(i as f64 * 0.01, 0.51);
+            assert!(f >= prev);
+            prev = f;
+        }
+    }
+
+    #[test]
+    fn force_length_closed_form() {
+        assert_eq!(force_length(0.086, 0.086, 0.4), 1.0);
+        let l: f64 = 0.086 * 1.2;
+        assert!((force_length(l, 0.086, 0.4) - (-(0.2f64 / 0.4).powi(2)).exp()).abs() < 1e-14);
+        assert!((force_length(0.086 * 0.8, 0.086, 0.45) - (-(0.2f64 / 0.45).powi(2)).exp()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn validate_names_parameter() {
+        let mut p = MuscleParams::vasti();
+        p.f_max = 0.0;
+        let e = p.validate("vs_").unwrap_err();
+        assert!(e.contains("vs_f_max") && e.contains("= 0"), "{e}");
+    }
+}

@@ -1,0 +1,236 @@
+//! Moment arms, muscle lengths and velocities (thesis eqs. 4.8, 4.10-4.13).
+//!
+//! # Sign convention
+//! Joint angles follow SPEC section 3: knee flexion positive (0 = straight leg), hip flexion
+//! positive, in rad. A moment arm `ma_ij` is signed in the flexion-positive sense: the
+//! muscle's force `F >= 0` produces the flexion moment `F * ma_ij` about joint `j`. The knee
+//! moment arms of eqs. 4.12-4.13 are negative (the quadriceps extend the knee); the RF hip
+//! moment arm is positive (RF flexes the hip).
+//!
+//! Virtual work then fixes the length: the power a muscle delivers, `F * (-dl/dt)`, equals
+//! `sum_j F ma_ij dphi_j/dt`, so
+//! `v_i = dl_i/dt = -sum_j ma_ij(phi_j) dphi_j/dt` (eq. 4.10 with the sign of this convention)
+//! and `l_i = C_i - sum_j integral_0^phi_j ma_ij(p) dp` (eq. 4.8, same sign; the integration
+//! constant `C_i` of Table 4.3 is the length at phi = 0). The quadriceps therefore lengthen
+//! with knee flexion and RF shortens with hip flexion. The printed eqs. 4.8/4.10 carry a plus
+//! sign because Riener's angle convention differs; with the flexion-positive knee angle the
+//! printed eqs. 4.12-4.13 give the physiological magnitudes (0.028 m straight, peaking near
+//! 0.045 m at 30 deg flexion), so the printed moment-arm formulas are used as they stand.
+
+use serde::{Deserialize, Serialize};
+
+/// Knee moment arm `ma_K(phi) = -a exp(-b phi^2) sin(phi) - c0` (m), eqs. 4.12-4.13,
+/// phi in rad, knee flexion positive.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KneeMomentArm {
+    pub a: f64,
+    pub b: f64,
+    pub c0: f64,
+}
+
+impl KneeMomentArm {
+    /// Rectus femoris, eq. 4.12: `-0.058 exp(-2 phi^2) sin phi - 0.0284`.
+    pub const RECTUS_FEMORIS: KneeMomentArm = KneeMomentArm { a: 0.058, b: 2.0, c0: 0.0284 };
+    /// Vasti, eq. 4.13: `-0.070 exp(-2 phi^2) sin phi - 0.0250`.
+    pub const VASTI: KneeMomentArm = KneeMomentArm { a: 0.070, b: 2.0, c0: 0.0250 };
+
+    #[inline]
+    pub fn value(&self, phi: f64) -> f64 {
+        -self.a * (-self.b * phi * phi).exp() * phi.sin() - self.c0
+    }
+
+    /// `integral_0^phi ma_K(p) dp`.
+    #[inline]
+    pub fn integral(&self, phi: f64) -> f64 {
+        -self.a * gauss_sine_integral(self.b, phi) - self.c0 * phi
+    }
+}
+
+/// `integral_0^x exp(-b p^2) sin(p) dp` by composite 5-point Gauss-Legendre quadrature on 8
+/// panels (smooth integrand: error below 2e-11, i.e. 1.4e-12 m of length, for |x| <= 3 rad, checked in the tests).
+pub fn gauss_sine_integral(b: f64, x: f64) -> f64 {
+    const NODES: [f64; 5] = [0.0, -0.538_469_310_105_683_1, 0.538_469_310_105_683_1, -0.906_179_845_938_664, 0.906_179_845_938_664];
+    const WEIGHTS: [f64; 5] = [
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_5,
+        0.478_628_670_499_366_5,
+        0.236_926_885_056_189_1,
+        0.236_926_885_056_189_1,
+    ];
+    const PANELS: usize = 8;
+    let w = x / PANELS as f64;
+    let half = 0.5 * w;
+    let mut sum = 0.0;
+    for k in 0..PANELS {
+        let mid = (k as f64 + 0.5) * w;
+        for i in 0..5 {
+            let p = mid + half * NODES[i];
+            sum += WEIGHTS[i] * (-b * p * p).exp() * p.sin();
+        }
+    }
+    sum * half
+}
+
+/// The rectus femoris hip moment arm (flexion positive, m).
+///
+/// Correction: the printed eq. 4.11, `ma_rfH = 0.025 phi^2 + 0.41 phi - 0.040`, gives 0.395 m
+/// at 1 rad (and -0.04 m, an extensor, at phi = 0): not a human moment arm. Default is the
+/// constant 0.045 m hip flexion moment arm, the linearisation a 1998 implementation of the
+/// same model uses (SPEC section 5); the printed polynomial remains selectable
+/// (`rf_hip_moment_arm_model = 1`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum HipMomentArm {
+    /// Constant moment arm (m).
+    Constant(f64),
+    /// The printed polynomial of eq. 4.11 (phi in rad).
+    PrintedPolynomial,
+}
+
+impl Default for HipMomentArm {
+    fn default() -> Self {
+        HipMomentArm::Constant(0.045)
+    }
+}
+
+impl HipMomentArm {
+    #[inline]
+    pub fn value(&self, phi: f64) -> f64 {
+        match *self {
+            HipMomentArm::Constant(r) => r,
+            HipMomentArm::PrintedPolynomial => 0.025 * phi * phi + 0.41 * phi - 0.040,
+        }
+    }
+
+    /// `integral_0^phi ma_H(p) dp`.
+    #[inline]
+    pub fn integral(&self, phi: f64) -> f64 {
+        match *self {
+            HipMomentArm::Constant(r) => r * phi,
+            HipMomentArm::PrintedPolynomial => (0.025 / 3.0 * phi + 0.205) * phi * phi - 0.040 * phi,
+        }
+    }
+}
+
+/// Joint angles and speeds of one leg (rad, rad/s, flexion positive).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Joints {
+    pub knee_angle: f64,
+    pub knee_speed: f64,
+    pub hip_angle: f64,
+    pub hip_speed: f64,
+}
+
+/// Moment arms, length and velocity of one muscle at a leg posture.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MusclePath {
+    /// Knee moment arm (m, flexion positive: negative for the quadriceps).
+    pub knee_moment_arm: f64,
+    /// Hip moment arm (m, flexion positive; 0 for the vasti).
+    pub hip_moment_arm: f64,
+    /// Muscle length `l` (m), eq. 4.8.
+    pub length: f64,
+    /// Muscle velocity `v = dl/dt` (m/s, negative when shortening), eq. 4.10.
+    pub velocity: f64,
+}
+
+/// The vasti: span the knee only.
+pub fn vasti_path(c: f64, knee: &KneeMomentArm, j: &Joints) -> MusclePath {
+    let ma_k = knee.value(j.knee_angle);
+    MusclePath {
+        knee_moment_arm: ma_k,
+        hip_moment_arm: 0.0,
+        length: c - knee.integral(j.knee_angle),
+        velocity: -ma_k * j.knee_speed,
+    }
+}
+
+/// The rectus femoris: spans knee and hip.
+pub fn rectus_femoris_path(c: f64, knee: &KneeMomentArm, hip: &HipMomentArm, j: &Joints) -> MusclePath {
+    let ma_k = knee.value(j.knee_angle);
+    let ma_h = hip.value(j.hip_angle);
+    MusclePath {
+        knee_moment_arm: ma_k,
+        hip_moment_arm: ma_h,
+        length: c - knee.integral(j.knee_angle) - hip.integral(j.hip_angle),
+        velocity: -ma_k * j.knee_speed - ma_h * j.hip_speed,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        let mut s = f(a) + f(b);
+        for i in 1..n {
+            s += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        s * h / 3.0
+    }
+
+    #[test]
+    fn quadrature_matches_reference_values() {
+        // references: mpmath quad at 30 digits
+        for &(x, r) in &[
+            (1.4835, 0.228_307_150_939_580_9),
+            (2.0, 0.230_138_325_880_010_1),
+            (3.0, 0.230_172_141_232_747),
+        ] {
+            let q = gauss_sine_integral(2.0, x);
+            assert!((q - r).abs() < 2e-11, "x {x}: {q} vs {r}");
+            assert!((gauss_sine_integral(2.0, -x) - r).abs() < 2e-11, "even in x");
+        }
+        for &x in &[0.0, 0.3, 1.0] {
+            let q = gauss_sine_integral(2.0, x);
+            let s = simpson(|p| (-2.0 * p * p).exp() * p.sin(), 0.0, x, 20000);
+            assert!((q - s).abs() < 2e-11, "x {x}: {q} vs {s}");
+        }
+    }
+
+    #[test]
+    fn moment_arm_magnitudes_are_physiological() {
+        let rf = KneeMomentArm::RECTUS_FEMORIS;
+        assert!((rf.value(0.0) + 0.0284).abs() < 1e-15);
+        let peak = (0..160).map(|i| -rf.value(i as f64 * 0.01)).fold(0.0, f64::max);
+        assert!(peak > 0.04 && peak < 0.05, "peak {peak}");
+        assert!((HipMomentArm::PrintedPolynomial.value(1.0) - 0.395).abs() < 1e-12);
+    }
+
+    /// Numerical check of eq. 4.10 against eq. 4.8: dl/dt = -(moment arm) * joint speed, by
+    /// central differences of the length along a joint trajectory.
+    #[test]
+    fn length_derivative_is_minus_moment_arm_times_speed() {
+        let knee = KneeMomentArm::RECTUS_FEMORIS;
+        for hip in [HipMomentArm::Constant(0.045), HipMomentArm::PrintedPolynomial] {
+            // trajectory: knee 0.2..1.8 rad, hip 0.8..1.9 rad, with varying speeds
+            let traj = |t: f64| Joints {
+                knee_angle: 1.0 + 0.8 * (2.0 * t).sin(),
+                knee_speed: 1.6 * (2.0 * t).cos(),
+                hip_angle: 1.35 + 0.55 * (1.3 * t + 0.4).sin(),
+                hip_speed: 0.55 * 1.3 * (1.3 * t + 0.4).cos(),
+            };
+            for i in 0..50 {
+                let t = i as f64 * 0.13;
+                let dt = 1e-5;
+                let rf = rectus_femoris_path(0.11, &knee, &hip, &traj(t));
+                let lp = rectus_femoris_path(0.11, &knee, &hip, &traj(t + dt)).length;
+                let lm = rectus_femoris_path(0.11, &knee, &hip, &traj(t - dt)).length;
+                let fd = (lp - lm) / (2.0 * dt);
+                assert!((fd - rf.velocity).abs() < 1e-8, "rf t {t}: {fd} vs {}", rf.velocity);
+                let vs = vasti_path(0.04, &KneeMomentArm::VASTI, &traj(t));
+                let lp = vasti_path(0.04, &KneeMomentArm::VASTI, &traj(t + dt)).length;
+                let lm = vasti_path(0.04, &KneeMomentArm::VASTI, &traj(t - dt)).length;
+                let fd = (lp - lm) / (2.0 * dt);
+                assert!((fd - vs.velocity).abs() < 1e-8, "vs t {t}: {fd} vs {}", vs.velocity);
+            }
+        }
+        // lengthening with knee flexion, RF shortening with hip flexion
+        let j0 = Joints { knee_angle: 0.5, hip_angle: 1.0, ..Default::default() };
+        let j1 = Joints { knee_angle: 0.6, hip_angle: 1.0, ..Default::default() };
+        let j2 = Joints { knee_angle: 0.5, hip_angle: 1.1, ..Default::default() };
+        let h = HipMomentArm::default();
+        assert!(vasti_path(0.04, &KneeMomentArm::VASTI, &j1).length > vasti_path(0.04, &KneeMomentArm::VASTI, &j0).length);
+        assert!(rectus_femoris_path(0.11, &knee, &h, &j2).length < rectus_femoris_path(0.11, &knee, &h, &j0).length);
+    }
+}

@@ -1,0 +1,488 @@
+//! The Riener quadriceps of one leg: rectus femoris (RF) and vasti (VS), thesis chapter 4.4,
+//! Figure 4.4, Table 4.3, with the Umberger energy model of chapter 4.3.
+//!
+//! Signal chain per muscle (Figure 4.1, 4.3):
+//! pulse width `d` -> recruitment `a_r(d)` (eq. 4.1) x frequency factor `a_f(f)` (eq. 4.2)
+//! = `a_rf` -> delay `T_del` -> calcium dynamics (eq. 4.3) `a_cal` -> fatigued activation
+//! `a_fat = a_cal fit` (eq. 4.6), with `fit` from eqs. 4.4-4.5 driven by `a_cal` ->
+//! `F = F_max a_fat f_fl(l) f_fv(v)` (eqs. 4.7, 4.9) -> joint moments through the moment
+//! arms (eqs. 4.11-4.13).
+//!
+//! Integration: the pulse width and the joint angles and speeds are held over a
+//! communication step (zero-order hold). Time advances in pieces that never cross the cells
+//! of the internal grid `dt <= max_internal_step` (chosen so that `T_del` is a whole number
+//! of cells; see [`crate::delay`]), so any step `h > 0` is handled exactly. Over each piece the
+//! calcium lags are solved exactly (constant input), fitness by classical RK4 using the exact
+//! calcium activation at the piece's start, middle and end, and the metabolic energy by the
+//! trapezoidal rule.
+
+use crate::activation::{check, fatigue_lambda, fitness_rate, frequency_factor, ActivationParams, Calcium, Recruitment};
+use crate::contraction::{force_length, force_velocity, MuscleParams};
+use crate::delay::DelayLine;
+use crate::energy::{metabolic_power, EnergyParams, MuscleWork};
+use crate::geometry::{rectus_femoris_path, vasti_path, HipMomentArm, Joints, KneeMomentArm, MusclePath};
+use serde::{Deserialize, Serialize};
+
+/// All parameters of the Riener quadriceps and its energy model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RienerParams {
+    pub activation: ActivationParams,
+    /// Stimulation frequency `f` (Hz), Table 4.3: 33.
+    pub frequency: f64,
+    pub rf: MuscleParams,
+    pub vs: MuscleParams,
+    pub rf_knee: KneeMomentArm,
+    pub vs_knee: KneeMomentArm,
+    pub rf_hip: HipMomentArm,
+    pub rf_energy: EnergyParams,
+    pub vs_energy: EnergyParams,
+    /// Aerobic factor `S` of eq. 4.30: 1.5 (aerobic).
+    pub aerobic_factor: f64,
+    /// Upper bound of the internal step (s), default 1 ms.
+    pub max_internal_step: f64,
+}
+
+impl Default for RienerParams {
+    fn default() -> Self {
+        RienerParams {
+            activation: ActivationParams::default(),
+            frequency: 33.0,
+            rf: MuscleParams::rectus_femoris(),
+            vs: MuscleParams::vasti(),
+            rf_knee: KneeMomentArm::RECTUS_FEMORIS,
+            vs_knee: KneeMomentArm::VASTI,
+            rf_hip: HipMomentArm::default(),
+            rf_energy: EnergyParams::rectus_femoris(),
+            vs_energy: EnergyParams::vasti(),
+            aerobic_factor: 1.5,
+            max_internal_step: 1e-3,
+        }
+    }
+}
+
+impl RienerParams {
+    pub fn check_into(&self, e: &mut Vec<String>) {
+        self.activation.check_into(e);
+        check(e, self.frequency > 0.0 && self.frequency <= 100.0, "frequency", self.frequency, "in (0, 100] Hz (eq. 4.5)");
+        self.rf.check_into("rf_", e);
+        self.vs.check_into("vs_", e);
+        if let HipMomentArm::Constant(r) = self.rf_hip {
+            check(e, r >= 0.0, "rf_hip_moment_arm", r, ">= 0 m (rectus femoris flexes the hip)");
+        }
+        self.rf_energy.check_into("rf_", e);
+        self.vs_energy.check_into("vs_", e);
+        check(e, self.aerobic_factor > 0.0, "aerobic_factor", self.aerobic_factor, "> 0");
+        check(
+            e,
+            self.max_internal_step > 0.0 && self.max_internal_step <= 0.01,
+            "max_internal_step",
+            self.max_internal_step,
+            "in (0, 0.01] s",
+        );
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        let mut e = Vec::new();
+        self.check_into(&mut e);
+        if e.is_empty() {
+            Ok(())
+        } else {
+            Err(e.join("; "))
+        }
+    }
+}
+
+/// `exp(-s / tau)` and `s / tau` for the half and full internal step (cached).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct LagCache {
+    e_half: f64,
+    r_half: f64,
+    e_full: f64,
+    r_full: f64,
+}
+
+impl LagCache {
+    fn new(dt: f64, tau: f64) -> Self {
+        LagCache { e_half: (-0.5 * dt / tau).exp(), r_half: 0.5 * dt / tau, e_full: (-dt / tau).exp(), r_full: dt / tau }
+    }
+}
+
+/// Dynamic state of one muscle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MuscleState {
+    pub calcium: Calcium,
+    /// Fitness `fit` of eq. 4.4 (1 = rested).
+    pub fitness: f64,
+    /// Metabolic energy so far (J).
+    pub energy: f64,
+}
+
+impl Default for MuscleState {
+    fn default() -> Self {
+        MuscleState { calcium: Calcium::default(), fitness: 1.0, energy: 0.0 }
+    }
+}
+
+impl MuscleState {
+    /// Fatigued activation `a_fat = a_cal fit`, eq. 4.6.
+    #[inline]
+    pub fn activation(&self) -> f64 {
+        self.calcium.activation() * self.fitness
+    }
+}
+
+/// Posture-dependent factors of one muscle (held over a communication step).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MuscleKinematics {
+    pub path: MusclePath,
+    pub f_fl: f64,
+    pub f_fv: f64,
+}
+
+/// The Riener quadriceps of one leg with its internal state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Quadriceps {
+    pub params: RienerParams,
+    pub recruitment: Recruitment,
+    /// `a_f(f)`, eq. 4.2.
+    pub a_f: f64,
+    /// `lambda(f)`, eq. 4.5.
+    pub lambda: f64,
+    /// Internal step (s): `T_del / ceil(T_del / max_internal_step)`.
+    pub dt: f64,
+    rf_cache: LagCache,
+    vs_cache: LagCache,
+    delay: DelayLine,
+    cell_elapsed: f64,
+    pub rf: MuscleState,
+    pub vs: MuscleState,
+    pub rf_kin: MuscleKinematics,
+    pub vs_kin: MuscleKinematics,
+}
+
+impl Quadriceps {
+    /// Validate the parameters and build the model at rest (allocates the delay line).
+    pub fn new(params: RienerParams) -> Result<Self, String> {
+        params.validate()?;
+        let t_del = params.activation.t_del;
+        let (dt, cells) = if t_del > 0.0 {
+            let n = (t_del / params.max_internal_step - 1e-9).ceil().max(1.0);
+            (t_del / n, n as usize)
+        } else {
+            (params.max_internal_step, 0)
+        };
+        let mut q = Quadriceps {
+            recruitment: Recruitment::new(&params.activation),
+            a_f: frequency_factor(params.frequency, params.activation.alpha),
+            lambda: fatigue_lambda(params.frequency, params.activation.beta),
+            dt,
+            rf_cache: LagCache::new(dt, params.rf.tau_ca),
+            vs_cache: LagCache::new(dt, params.vs.tau_ca),
+            delay: DelayLine::new(cells, 0.0),
+            cell_elapsed: 0.0,
+            rf: MuscleState::default(),
+            vs: MuscleState::default(),
+            rf_kin: MuscleKinematics::default(),
+            vs_kin: MuscleKinematics::default(),
+            params,
+        };
+        q.set_joints(&Joints::default());
+        Ok(q)
+    }
+
+    /// Number of internal cells of delay.
+    pub fn delay_cells(&self) -> usize {
+        self.delay.cells()
+    }
+
+    /// `a_rf = a_r(d) a_f(f)`: the input of the calcium dynamics for pulse width `d` (us).
+    #[inline]
+    pub fn stimulus(&self, d: f64) -> f64 {
+        self.recruitment.level(d) * self.a_f
+    }
+
+    /// Set the posture (held until the next call): lengths, velocities, moment arms,
+    /// force-length and force-velocity factors.
+    pub fn set_joints(&mut self, j: &Joints) {
+        let p = &self.params;
+        let rf = rectus_femoris_path(p.rf.c, &p.rf_knee, &p.rf_hip, j);
+        let vs = vasti_path(p.vs.c, &p.vs_knee, j);
+        self.rf_kin = MuscleKinematics {
+            path: rf,
+            f_fl: force_length(rf.length, p.rf.l_opt, p.rf.epsilon),
+            f_fv: force_velocity(rf.velocity, p.rf.v_max),
+        };
+        self.vs_kin = MuscleKinematics {
+            path: vs,
+            f_fl: force_length(vs.length, p.vs.l_opt, p.vs.epsilon),
+            f_fv: force_velocity(vs.velocity, p.vs.v_max),
+        };
+    }
+
+    /// Muscle forces (N): `F = F_max a_fat f_fl f_fv`.
+    #[inline]
+    pub fn forces(&self) -> (f64, f64) {
+        (
+            self.params.rf.f_max * self.rf.activation() * self.rf_kin.f_fl * self.rf_kin.f_fv,
+            self.params.vs.f_max * self.vs.activation() * self.vs_kin.f_fl * self.vs_kin.f_fv,
+        )
+    }
+
+    /// Knee extension torque (N m, positive extends): `-(F_rf ma_rfK + F_vs ma_vsK)`.
+    #[inline]
+    pub fn knee_extension_torque(&self) -> f64 {
+        let (frf, fvs) = self.forces();
+        -(frf * self.rf_kin.path.knee_moment_arm + fvs * self.vs_kin.path.knee_moment_arm)
+    }
+
+    /// Hip flexion torque of the rectus femoris (N m, positive flexes): `F_rf ma_rfH`.
+    #[inline]
+    pub fn hip_flexion_torque(&self) -> f64 {
+        self.forces().0 * self.rf_kin.path.hip_moment_arm
+    }
+
+    /// Metabolic power of RF and VS (W) at the current state.
+    #[inline]
+    pub fn metabolic_powers(&self) -> (f64, f64) {
+        let (frf, fvs) = self.forces();
+        let s = self.params.aerobic_factor;
+        let rf = MuscleWork {
+            activation: self.rf.activation(),
+            length: self.rf_kin.path.length,
+            velocity: self.rf_kin.path.velocity,
+            force: frf,
+        };
+        let vs = MuscleWork {
+            activation: self.vs.activation(),
+            length: self.vs_kin.path.length,
+            velocity: self.vs_kin.path.velocity,
+            force: fvs,
+        };
+        (metabolic_power(&self.params.rf_energy, s, &rf), metabolic_power(&self.params.vs_energy, s, &vs))
+    }
+
+    /// Advance by `h > 0` with the pulse width `d` (us, already saturated) and the posture of
+    /// the last [`Self::set_joints`] held.
+    pub fn advance(&mut self, d: f64, h: f64) {
+        let input = self.stimulus(d);
+        let mut remaining = h;
+        let mut p_prev = self.metabolic_powers();
+        let tiny = 1e-12 * self.dt;
+        while remaining > tiny {
+            let to_boundary = self.dt - self.cell_elapsed;
+            let s = if remaining < to_boundary { remaining } else { to_boundary };
+            let u = self.delay.output(input);
+            let full = s == self.dt;
+            step_muscle(&mut self.rf, u, s, full, &self.rf_cache, self.params.rf.tau_ca, self.lambda, &self.params.activation);
+            step_muscle(&mut self.vs, u, s, full, &self.vs_cache, self.params.vs.tau_ca, self.lambda, &self.params.activation);
+            self.delay.accumulate(input, s);
+            self.cell_elapsed += s;
+            remaining -= s;
+            if self.cell_elapsed >= self.dt - tiny {
+                self.delay.complete_cell(self.cell_elapsed);
+                self.cell_elapsed = 0.0;
+            }
+            let p = self.metabolic_powers();
+            self.rf.energy += 0.5 * (p_prev.0 + p.0) * s;
+            self.vs.energy += 0.5 * (p_prev.1 + p.1) * s;
+            p_prev = p;
+        }
+    }
+}
+
+/// One piece of length `s` with the delayed stimulus `u` held.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn step_muscle(m: &mut MuscleState, u: f64, s: f64, full: bool, cache: &LagCache, tau: f64, lambda: f64, p: &ActivationParams) {
+    let (eh, rh, ef, rf) = if full {
+        (cache.e_half, cache.r_half, cache.e_full, cache.r_full)
+    } else {
+        let r = s / tau;
+        ((-0.5 * r).exp(), 0.5 * r, (-r).exp(), r)
+    };
+    let a0 = m.calcium.activation();
+    let mid = m.calcium.propagated(u, eh, rh);
+    let end = m.calcium.propagated(u, ef, rf);
+    let (am, a1) = (mid.activation(), end.activation());
+    let f0 = m.fitness;
+    let k1 = fitness_rate(f0, a0, lambda, p);
+    let k2 = fitness_rate(f0 + 0.5 * s * k1, am, lambda, p);
+    let k3 = fitness_rate(f0 + 0.5 * s * k2, am, lambda, p);
+    let k4 = fitness_rate(f0 + s * k3, a1, lambda, p);
+    m.fitness = f0 + s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    m.calcium = end;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::activation::{calcium_step_response, fitness_closed_form};
+
+    fn no_delay() -> RienerParams {
+        let mut p = RienerParams::default();
+        p.activation.t_del = 0.0;
+        p
+    }
+
+    #[test]
+    fn calcium_step_matches_critically_damped_response() {
+        let mut q = Quadriceps::new(no_delay()).unwrap();
+        let u = q.stimulus(300.0);
+        let mut t = 0.0;
+        // uneven communication steps, not multiples of the internal step
+        for i in 0..300 {
+            let h = [0.005, 0.0013, 0.0021, 0.0007][i % 4];
+            q.advance(300.0, h);
+            t += h;
+            for (m, tau) in [(&q.rf, 0.03), (&q.vs, 0.04)] {
+                let expect = calcium_step_response(u, tau, t);
+                assert!((m.calcium.activation() - expect).abs() < 1e-12, "t {t}: {} vs {expect}", m.calcium.activation());
+            }
+        }
+    }
+
+    #[test]
+    fn fitness_follows_closed_form_under_constant_activation() {
+        let mut q = Quadriceps::new(RienerParams::default()).unwrap();
+        let a = 0.6;
+        // hold the calcium at its steady state for input a: constant a_cal (bypass recruitment)
+        for m in [&mut q.rf, &mut q.vs] {
+            m.calcium = Calcium { x1: a, x2: a };
+        }
+        let p = q.params.activation;
+        let lambda = q.lambda;
+        let mut t = 0.0;
+        for _ in 0..6000 {
+            let h: f64 = 0.005;
+            // constant calcium input a: the lags stay at a, fitness integrates eq. 4.4
+            let mut rem = h;
+            while rem > 1e-15 {
+                let s = rem.min(q.dt);
+                step_muscle(&mut q.rf, a, s, false, &q.rf_cache, q.params.rf.tau_ca, lambda, &p);
+                rem -= s;
+            }
+            t += h;
+        }
+        let expect = fitness_closed_form(1.0, a, lambda, &p, t);
+        assert!((q.rf.fitness - expect).abs() < 1e-10, "{} vs {expect}", q.rf.fitness);
+        assert!(q.rf.fitness < 0.75, "fitness {}", q.rf.fitness);
+        // and at several intermediate times with the full model path (stimulus gives a_rf)
+        let mut q = Quadriceps::new(no_delay()).unwrap();
+        let u = q.stimulus(487.0);
+        for m in [&mut q.rf, &mut q.vs] {
+            m.calcium = Calcium { x1: u, x2: u };
+        }
+        let mut t = 0.0;
+        for k in 1..=20 {
+            for _ in 0..200 {
+                q.advance(487.0, 0.005);
+                t += 0.005;
+            }
+            let expect = fitness_closed_form(1.0, u, lambda, &p, t);
+            assert!((q.vs.fitness - expect).abs() < 1e-10, "k {k}: {} vs {expect}", q.vs.fitness);
+        }
+    }
+
+    #[test]
+    fn delay_shifts_response_by_t_del() {
+        let mut q0 = Quadriceps::new(no_delay()).unwrap();
+        let mut qd = Quadriceps::new(RienerParams::default()).unwrap();
+        assert_eq!(qd.delay_cells(), 25);
+        assert!((qd.dt - 0.001).abs() < 1e-15);
+        let h = 0.001;
+        let mut undelayed = Vec::new();
+        let mut delayed = Vec::new();
+        for i in 0..600 {
+            // on 0.2 s, off 0.1 s, on again at another level
+            let d = if i < 200 { 250.0 } else if i < 300 { 0.0 } else { 400.0 };
+            q0.advance(d, h);
+            qd.advance(d, h);
+            undelayed.push(q0.rf.activation());
+            delayed.push(qd.rf.activation());
+        }
+        for i in 0..600 {
+            let expect = if i >= 25 { undelayed[i - 25] } else { 0.0 };
+            assert!((delayed[i] - expect).abs() < 1e-9, "i {i}: {} vs {expect}", delayed[i]);
+        }
+        assert!(delayed[24] == 0.0 && delayed[30] > 0.0);
+        // a delay that is not a multiple of 1 ms: grid shrinks to keep T_del = n dt
+        let mut p = RienerParams::default();
+        p.activation.t_del = 0.0125;
+        let q = Quadriceps::new(p).unwrap();
+        assert_eq!(q.delay_cells(), 13);
+        assert!((q.dt * 13.0 - 0.0125).abs() < 1e-15);
+    }
+
+    #[test]
+    fn step_size_independence() {
+        // the same input over 1 s with 5 ms steps and with ragged steps gives the same state
+        let mut a = Quadriceps::new(RienerParams::default()).unwrap();
+        let mut b = Quadriceps::new(RienerParams::default()).unwrap();
+        let j = Joints { knee_angle: 1.0, hip_angle: 1.5, knee_speed: -0.5, hip_speed: 0.1 };
+        a.set_joints(&j);
+        b.set_joints(&j);
+        for _ in 0..200 {
+            a.advance(300.0, 0.005);
+        }
+        let mut t = 0.0;
+        let mut i = 0;
+        while t < 1.0 - 1e-12 {
+            let h: f64 = [0.0031f64, 0.0007, 0.0049, 0.0002][i % 4].min(1.0 - t);
+            b.advance(300.0, h);
+            t += h;
+            i += 1;
+        }
+        assert!((a.rf.activation() - b.rf.activation()).abs() < 1e-9);
+        assert!((a.vs.fitness - b.vs.fitness).abs() < 1e-9);
+        assert!((a.vs.energy - b.vs.energy).abs() < 1e-6 * a.vs.energy);
+    }
+
+    #[test]
+    fn metabolic_energy_isometric_closed_form() {
+        // constant activation, isometric, below optimal length: power = m h_AM A^0.6 S
+        let mut q = Quadriceps::new(no_delay()).unwrap();
+        let j = Joints { knee_angle: 0.3, hip_angle: 1.9, knee_speed: 0.0, hip_speed: 0.0 };
+        q.set_joints(&j);
+        assert!(q.vs_kin.path.length < q.params.vs_energy.l_ce_opt);
+        // fitness decay makes activation vary; freeze it by setting T_fat huge and T_rec huge
+        let mut p = q.params;
+        p.activation.t_fat = 1e12;
+        p.activation.t_rec = 1e12;
+        let mut q = Quadriceps::new(p).unwrap();
+        q.set_joints(&j);
+        let u = q.stimulus(300.0);
+        for m in [&mut q.rf, &mut q.vs] {
+            m.calcium = Calcium { x1: u, x2: u };
+        }
+        let (prf, pvs) = q.metabolic_powers();
+        let e = &q.params.vs_energy;
+        let expect_vs = e.mass * (e.h_am() * u.powf(0.6) * 1.5).max(1.0);
+        assert!((pvs - expect_vs).abs() < 1e-9 * expect_vs, "{pvs} vs {expect_vs}");
+        for _ in 0..400 {
+            q.advance(300.0, 0.005);
+        }
+        assert!((q.vs.energy - expect_vs * 2.0).abs() < 1e-6 * expect_vs, "{} vs {}", q.vs.energy, 2.0 * expect_vs);
+        assert!((q.rf.energy - prf * 2.0).abs() < 1e-6 * prf);
+    }
+
+    #[test]
+    fn resting_muscle_costs_one_watt_per_kg() {
+        let mut q = Quadriceps::new(RienerParams::default()).unwrap();
+        let (prf, pvs) = q.metabolic_powers();
+        assert!((prf - 0.0995).abs() < 1e-12 && (pvs - 0.1688).abs() < 1e-12);
+        q.advance(0.0, 1.0);
+        assert!((q.rf.energy - 0.0995).abs() < 1e-9);
+    }
+
+    #[test]
+    fn invalid_parameters_are_named() {
+        let mut p = RienerParams::default();
+        p.vs.f_max = -1.0;
+        p.activation.d_sat = 100.0;
+        p.activation.t_fat = 0.0;
+        let e = Quadriceps::new(p).unwrap_err();
+        assert!(e.contains("vs_f_max = -1"), "{e}");
+        assert!(e.contains("d_sat = 100") && e.contains("d_thr"), "{e}");
+        assert!(e.contains("t_fat = 0"), "{e}");
+    }
+}

@@ -1,0 +1,402 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="fes_muscle" guid="{6f1c2a1e-5b7d-4c1a-9b1e-0fe5b1ce3a5c}" description="Stimulated quadriceps of one leg (Ferrarin or Riener model), metabolic energy, force-drop indicator" author="fescycle project" version="0.1.0" generationTool="fmi2-export (fescycle)" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="fes_muscle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="1/us"><BaseUnit s="-1" factor="1e6"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N.m/us"><BaseUnit kg="1" m="2" s="-3" factor="1e6"/></Unit>
+    <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/><DisplayUnit name="rpm" factor="9.54929658551372"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="us"><BaseUnit s="1" factor="1e-6"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Informational messages of the model"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="model" valueReference="0" causality="parameter" variability="fixed" description="Muscle model: 1 ferrarin (first-order lag, thesis ch. 2.6.1), 2 riener (rectus femoris + vasti, thesis ch. 4.2-4.4)">
+      <Integer start="2"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="frequency" valueReference="1" causality="parameter" variability="fixed" description="Stimulation frequency f (eqs. 4.2, 4.5; (0, 100] Hz)">
+      <Real start="33" unit="Hz"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="pulse_width_max" valueReference="2" causality="parameter" variability="fixed" description="Largest pulse width the stimulator delivers; larger inputs are clamped (one-time warning)">
+      <Real start="500" unit="us"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="ferrarin_gain" valueReference="3" causality="parameter" variability="fixed" description="Ferrarin static gain G (thesis ch. 2.6.1, identified at 33 Hz)">
+      <Real start="0.04" unit="N.m/us"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="ferrarin_time_constant" valueReference="4" causality="parameter" variability="fixed" description="Ferrarin time constant tau (eq. 2.5)">
+      <Real start="0.45" unit="s"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="d_thr" valueReference="5" causality="parameter" variability="fixed" description="Recruitment threshold pulse width d_thr (eq. 4.1, Table 4.3)">
+      <Real start="122" unit="us"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="d_sat" valueReference="6" causality="parameter" variability="fixed" description="Recruitment saturation pulse width d_sat (eq. 4.1, Table 4.3); must exceed d_thr">
+      <Real start="487" unit="us"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="k_thr" valueReference="7" causality="parameter" variability="fixed" description="Recruitment smoothing slope at threshold (eq. 4.1). Corrected: Table 4.3 prints 122, which repeats d_thr; 0.1/us used (SPEC 5). c1, c2 are derived so that a_r(0) = 0 and a_r -&gt; 1">
+      <Real start="0.1" unit="1/us"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="k_sat" valueReference="8" causality="parameter" variability="fixed" description="Recruitment smoothing slope at saturation (eq. 4.1). Corrected: Table 4.3 prints 487, which repeats d_sat; 0.1/us used (SPEC 5)">
+      <Real start="0.1" unit="1/us"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="alpha" valueReference="9" causality="parameter" variability="fixed" description="Frequency-characteristic shape factor alpha (eq. 4.2, Table 4.3)">
+      <Real start="0.1" unit="s"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="fit_min" valueReference="10" causality="parameter" variability="fixed" description="Minimum fitness (eq. 4.4, Table 4.3), in [0, 1)">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="t_fat" valueReference="11" causality="parameter" variability="fixed" description="Fatigue time constant T_fat (eq. 4.4, Table 4.3)">
+      <Real start="18" unit="s"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="t_rec" valueReference="12" causality="parameter" variability="fixed" description="Recovery time constant T_rec (eq. 4.4, Table 4.3)">
+      <Real start="30" unit="s"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="beta" valueReference="13" causality="parameter" variability="fixed" description="Fatigue frequency shape factor beta (eq. 4.5, Table 4.3), in [0, 1]">
+      <Real start="0.6"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="t_del" valueReference="14" causality="parameter" variability="fixed" description="Activation delay T_del (ch. 4.2.1, Table 4.3), in [0, 1] s">
+      <Real start="0.025" unit="s"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="rf_tau_ca" valueReference="15" causality="parameter" variability="fixed" description="Rectus femoris calcium time constant (eq. 4.3, Table 4.3)">
+      <Real start="0.03" unit="s"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="rf_l_opt" valueReference="16" causality="parameter" variability="fixed" description="Rectus femoris optimal length (eq. 4.7, Table 4.3)">
+      <Real start="0.086" unit="m"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="rf_epsilon" valueReference="17" causality="parameter" variability="fixed" description="Rectus femoris force-length shape factor (eq. 4.7, Table 4.3)">
+      <Real start="0.4"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="rf_c" valueReference="18" causality="parameter" variability="fixed" description="Rectus femoris length constant C (eq. 4.8, Table 4.3 c_i): length at knee and hip angle 0">
+      <Real start="0.11" unit="m"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="rf_v_max" valueReference="19" causality="parameter" variability="fixed" description="Rectus femoris maximum shortening velocity v_m (eq. 4.9, Table 4.3)">
+      <Real start="0.51" unit="m/s"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="rf_f_max" valueReference="20" causality="parameter" variability="fixed" description="Rectus femoris maximum isometric force (Table 4.3)">
+      <Real start="450" unit="N"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="vs_tau_ca" valueReference="21" causality="parameter" variability="fixed" description="Vasti calcium time constant (eq. 4.3, Table 4.3)">
+      <Real start="0.04" unit="s"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="vs_l_opt" valueReference="22" causality="parameter" variability="fixed" description="Vasti optimal length (eq. 4.7, Table 4.3)">
+      <Real start="0.086" unit="m"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="vs_epsilon" valueReference="23" causality="parameter" variability="fixed" description="Vasti force-length shape factor (eq. 4.7, Table 4.3)">
+      <Real start="0.45"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="vs_c" valueReference="24" causality="parameter" variability="fixed" description="Vasti length constant C (eq. 4.8, Table 4.3 c_i): length at knee angle 0">
+      <Real start="0.04" unit="m"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="vs_v_max" valueReference="25" causality="parameter" variability="fixed" description="Vasti maximum shortening velocity v_m (eq. 4.9, Table 4.3)">
+      <Real start="0.48" unit="m/s"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="vs_f_max" valueReference="26" causality="parameter" variability="fixed" description="Vasti maximum isometric force (Table 4.3)">
+      <Real start="2340" unit="N"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="rf_hip_moment_arm_model" valueReference="27" causality="parameter" variability="fixed" description="Rectus femoris hip moment arm: 0 constant rf_hip_moment_arm (default; the printed eq. 4.11 gives &gt; 0.3 m at 1 rad), 1 printed polynomial of eq. 4.11">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="rf_hip_moment_arm" valueReference="28" causality="parameter" variability="fixed" description="Constant rectus femoris hip flexion moment arm (replaces the unusable printed eq. 4.11, SPEC 5)">
+      <Real start="0.045" unit="m"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="rf_fast_twitch_percent" valueReference="29" causality="parameter" variability="fixed" description="Rectus femoris fast-twitch fibre percentage (Umberger, Table 4.2)">
+      <Real start="65"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="rf_a_rel" valueReference="30" causality="parameter" variability="fixed" description="Rectus femoris Hill coefficient A_REL (Table 4.2)">
+      <Real start="0.36"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="rf_b_rel" valueReference="31" causality="parameter" variability="fixed" description="Rectus femoris Hill coefficient B_REL in optimal lengths per second (Table 4.2)">
+      <Real start="4.32" unit="1/s"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="rf_width" valueReference="32" causality="parameter" variability="fixed" description="Rectus femoris force-length width (eq. 4.27, Table 4.2)">
+      <Real start="1.443"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="rf_l_ce_opt" valueReference="33" causality="parameter" variability="fixed" description="Rectus femoris optimal fibre length for the energy model (Table 4.2)">
+      <Real start="0.084" unit="m"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="rf_mass" valueReference="34" causality="parameter" variability="fixed" description="Rectus femoris mass (Table 4.2)">
+      <Real start="0.0995" unit="kg"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="vs_fast_twitch_percent" valueReference="35" causality="parameter" variability="fixed" description="Vasti fast-twitch fibre percentage (Umberger, Table 4.2)">
+      <Real start="50"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="vs_a_rel" valueReference="36" causality="parameter" variability="fixed" description="Vasti Hill coefficient A_REL (Table 4.2)">
+      <Real start="0.3"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="vs_b_rel" valueReference="37" causality="parameter" variability="fixed" description="Vasti Hill coefficient B_REL in optimal lengths per second (Table 4.2)">
+      <Real start="3.6" unit="1/s"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="vs_width" valueReference="38" causality="parameter" variability="fixed" description="Vasti force-length width (eq. 4.27, Table 4.2)">
+      <Real start="0.627"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="vs_l_ce_opt" valueReference="39" causality="parameter" variability="fixed" description="Vasti optimal fibre length for the energy model (Table 4.2)">
+      <Real start="0.087" unit="m"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="vs_mass" valueReference="40" causality="parameter" variability="fixed" description="Vasti mass (Table 4.2)">
+      <Real start="0.1688" unit="kg"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="aerobic_factor" valueReference="41" causality="parameter" variability="fixed" description="Umberger metabolic scaling S: 1.5 aerobic, 1 anaerobic (eq. 4.30)">
+      <Real start="1.5"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="fd_p00" valueReference="42" causality="parameter" variability="fixed" description="Force-drop coefficient p00 (eq. 2.6, Table 2.5; pij multiplies X^i Y^j, X stimuli, Y pulse width in us)">
+      <Real start="0.01435"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="fd_p10" valueReference="43" causality="parameter" variability="fixed" description="Force-drop coefficient p10 (eq. 2.6, Table 2.5)">
+      <Real start="-0.02739"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="fd_p01" valueReference="44" causality="parameter" variability="fixed" description="Force-drop coefficient p01 (eq. 2.6, Table 2.5)">
+      <Real start="-0.0004771"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="fd_p20" valueReference="45" causality="parameter" variability="fixed" description="Force-drop coefficient p20 (eq. 2.6, Table 2.5)">
+      <Real start="0.0004631"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="fd_p11" valueReference="46" causality="parameter" variability="fixed" description="Force-drop coefficient p11 (eq. 2.6, Table 2.5)">
+      <Real start="0.000002976"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="fd_p02" valueReference="47" causality="parameter" variability="fixed" description="Force-drop coefficient p02 (eq. 2.6, Table 2.5)">
+      <Real start="0.000001176"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="fd_p30" valueReference="48" causality="parameter" variability="fixed" description="Force-drop coefficient p30 (eq. 2.6, Table 2.5)">
+      <Real start="-0.000003052"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="fd_p21" valueReference="49" causality="parameter" variability="fixed" description="Force-drop coefficient p21 (eq. 2.6, Table 2.5)">
+      <Real start="-0.00000002456"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="fd_p12" valueReference="50" causality="parameter" variability="fixed" description="Force-drop coefficient p12 (eq. 2.6, Table 2.5)">
+      <Real start="0.00000001291"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="max_internal_step" valueReference="51" causality="parameter" variability="fixed" description="Upper bound of the internal integration step (the step is t_del / ceil(t_del / max_internal_step))">
+      <Real start="0.001" unit="s"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="pulse_width" valueReference="200" causality="input" variability="continuous" description="Stimulation pulse width (clamped to [0, pulse_width_max])">
+      <Real start="0" unit="us"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="knee_angle" valueReference="201" causality="input" variability="continuous" description="Knee angle, flexion positive, 0 = straight leg">
+      <Real start="0" unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="hip_angle" valueReference="202" causality="input" variability="continuous" description="Hip angle, flexion positive">
+      <Real start="0" unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="knee_speed" valueReference="203" causality="input" variability="continuous" description="Knee flexion speed">
+      <Real start="0" unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="hip_speed" valueReference="204" causality="input" variability="continuous" description="Hip flexion speed">
+      <Real start="0" unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="knee_extension_torque" valueReference="300" causality="output" variability="continuous" description="Active knee torque, positive extends the knee">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="hip_flexion_torque" valueReference="301" causality="output" variability="continuous" description="Rectus femoris hip torque, positive flexes the hip (0 for ferrarin)">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="applied_pulse_width" valueReference="302" causality="output" variability="continuous" description="Pulse width after saturation to [0, pulse_width_max]">
+      <Real unit="us"/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="rf_activation" valueReference="303" causality="output" variability="continuous" description="Rectus femoris activation a_fat = a_cal * fitness (eq. 4.6)">
+      <Real/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="vs_activation" valueReference="304" causality="output" variability="continuous" description="Vasti activation a_fat = a_cal * fitness (eq. 4.6)">
+      <Real/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="rf_fitness" valueReference="305" causality="output" variability="continuous" description="Rectus femoris fitness (eq. 4.4)">
+      <Real/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="vs_fitness" valueReference="306" causality="output" variability="continuous" description="Vasti fitness (eq. 4.4)">
+      <Real/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="rf_force" valueReference="307" causality="output" variability="continuous" description="Rectus femoris force F_max a_fat f_fl f_fv">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="vs_force" valueReference="308" causality="output" variability="continuous" description="Vasti force F_max a_fat f_fl f_fv">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="rf_length" valueReference="309" causality="output" variability="continuous" description="Rectus femoris length (eq. 4.8, lengthens with knee flexion, shortens with hip flexion)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="vs_length" valueReference="310" causality="output" variability="continuous" description="Vasti length (eq. 4.8, lengthens with knee flexion)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="metabolic_power" valueReference="311" causality="output" variability="continuous" description="Umberger metabolic power of RF + VS (ch. 4.3, &gt;= 1 W/kg per muscle; 0 for ferrarin)">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="metabolic_energy" valueReference="312" causality="output" variability="continuous" description="Integrated metabolic energy of RF + VS">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 71 -->
+    <ScalarVariable name="stimulus_count" valueReference="313" causality="output" variability="discrete" description="Number of stimuli (bursts of consecutive steps with pulse width &gt; 0), X of eq. 2.6">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 72 -->
+    <ScalarVariable name="mean_burst_pulse_width" valueReference="314" causality="output" variability="continuous" description="Mean over bursts of each burst's mean pulse width, Y of eq. 2.6">
+      <Real unit="us"/>
+    </ScalarVariable>
+    <!-- 73 -->
+    <ScalarVariable name="force_drop" valueReference="315" causality="output" variability="continuous" description="Force-drop indicator F(X, Y) of eq. 2.6: normalised change of peak force (negative = drop); 0 before the first stimulus">
+      <Real/>
+    </ScalarVariable>
+    <!-- 74 -->
+    <ScalarVariable name="force_drop_in_range" valueReference="316" causality="output" variability="discrete" description="True when X in [1, 75] and Y in [200, 400] us (the fitted range of eq. 2.6)">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 75 -->
+    <ScalarVariable name="rf_velocity" valueReference="317" causality="output" variability="continuous" description="Rectus femoris velocity dl/dt (eq. 4.10, negative shortening)">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 76 -->
+    <ScalarVariable name="vs_velocity" valueReference="318" causality="output" variability="continuous" description="Vasti velocity dl/dt (eq. 4.10, negative shortening)">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 77 -->
+    <ScalarVariable name="rf_metabolic_power" valueReference="319" causality="output" variability="continuous" description="Rectus femoris metabolic power (Umberger)">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="vs_metabolic_power" valueReference="320" causality="output" variability="continuous" description="Vasti metabolic power (Umberger)">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- 79 -->
+    <ScalarVariable name="rf_metabolic_energy" valueReference="321" causality="output" variability="continuous" description="Rectus femoris metabolic energy">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 80 -->
+    <ScalarVariable name="vs_metabolic_energy" valueReference="322" causality="output" variability="continuous" description="Vasti metabolic energy">
+      <Real unit="J"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,101 @@
+//! Project tasks: `cargo xtask <command>` (an alias in `.cargo/config.toml`).
+//!
+//! - `package`: build the three cdylibs in release mode and write `fes_bike.fmu`,
+//!   `fes_muscle.fmu`, `fes_controller.fmu`;
+//! - `md-draft`: print a modelDescription drafted from a model's Rust variable table;
+//! - `ref-results`: regenerate each FMU's reference result beside its modelDescription;
+//! - `test`: the whole test suite (what `.ci/run` and the README run).
+
+mod package;
+mod reference;
+mod testsuite;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "cargo xtask", about = "fescycle project tasks", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build the FMUs' shared libraries (release) and zip them into .fmu files.
+    Package {
+        /// Output directory for the .fmu files.
+        #[arg(long, default_value = "target/fmu")]
+        out: PathBuf,
+    },
+    /// Print a modelDescription.xml drafted from a model's Rust variable table.
+    MdDraft {
+        /// fes_bike, fes_muscle or fes_controller.
+        model: String,
+    },
+    /// Regenerate modelDescriptions/<model>_ref.csv (each FMU's reference result).
+    RefResults,
+    /// Run every test: package the FMUs, set up the Python venv (FMPy) and libclang for the
+    /// `fmi` crate, then `cargo test --workspace` and the FMPy tests.
+    Test {
+        /// Skip the Python (FMPy) tests.
+        #[arg(long)]
+        no_python: bool,
+    },
+}
+
+/// The workspace root (the parent of this crate's directory).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask sits in the workspace").to_path_buf()
+}
+
+/// The cargo target directory.
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
+}
+
+/// The three FMUs: model identifier and a one-line description for the modelDescription.
+pub const FMUS: &[(&str, &str)] = &[
+    ("fes_bike", "Seated humanoid legs, crank, flywheel, gear and clutch of an FES-cycling ergometer"),
+    ("fes_muscle", "Stimulated quadriceps of one leg (Ferrarin or Riener model), metabolic energy, force-drop indicator"),
+    ("fes_controller", "FES-cycling stimulation control (PID / fuzzy) and flywheel clutch logic"),
+];
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Package { out } => package::package(&root().join(out)).map(|files| {
+            for f in files {
+                println!("{}", f.display());
+            }
+        }),
+        Command::MdDraft { model } => md_draft(&model).map(|xml| print!("{xml}")),
+        Command::RefResults => reference::write_all(),
+        Command::Test { no_python } => testsuite::run(!no_python),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn description(model: &str) -> Result<&'static str, String> {
+    FMUS.iter()
+        .find(|(id, _)| *id == model)
+        .map(|(_, d)| *d)
+        .ok_or_else(|| format!("unknown model '{model}' (known: fes_bike, fes_muscle, fes_controller)"))
+}
+
+fn md_draft(model: &str) -> Result<String, String> {
+    use fmi2_export::md::draft_xml;
+    let d = description(model)?;
+    Ok(match model {
+        "fes_bike" => draft_xml::<fmu_bike::fmu::BikeFmu>(d),
+        "fes_muscle" => draft_xml::<fmu_muscle::fmu::MuscleFmu>(d),
+        _ => draft_xml::<fmu_controller::fmu::ControllerFmu>(d),
+    })
+}

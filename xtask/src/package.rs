@@ -1,0 +1,120 @@
+//! `cargo xtask package`: build the cdylibs (release) and write one `.fmu` per model.
+//!
+//! Each archive holds `modelDescription.xml` (copied from `modelDescriptions/`, the source of
+//! truth), `binaries/linux64/<modelIdentifier>.so` (no `lib` prefix, as FMI requires) and
+//! `documentation/index.html` (generated from the modelDescription: every variable with its
+//! causality, variability, start value, unit and description), plus the reference result
+//! `documentation/<model>_ref.csv` when one exists. Timestamps are fixed so the archive is
+//! reproducible.
+
+use crate::{root, target_dir, FMUS};
+use fmi2_export::md;
+use std::fs::{self, File};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use zip::write::SimpleFileOptions;
+
+/// Build and package all FMUs into `out`; returns the written files.
+pub fn package(out: &Path) -> Result<Vec<PathBuf>, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root()).args(["build", "--release", "--quiet"]);
+    for (id, _) in FMUS {
+        cmd.args(["-p", id]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err("cargo build --release of the FMU libraries failed".into());
+    }
+    fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut written = Vec::new();
+    for (id, _) in FMUS {
+        let xml_path = root().join("modelDescriptions").join(format!("{id}.xml"));
+        let xml = fs::read_to_string(&xml_path).map_err(|e| format!("cannot read {}: {e}", xml_path.display()))?;
+        let parsed = md::parse(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+        let so = target_dir().join("release").join(format!("lib{id}.so"));
+        let lib = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+        let reference = root().join("modelDescriptions").join(format!("{id}_ref.csv"));
+        let fmu = out.join(format!("{id}.fmu"));
+        write_fmu(&fmu, id, &xml, &lib, &documentation(&parsed), fs::read(&reference).ok())?;
+        written.push(fmu);
+    }
+    Ok(written)
+}
+
+fn write_fmu(
+    path: &Path,
+    id: &str,
+    xml: &str,
+    lib: &[u8],
+    doc: &str,
+    reference: Option<Vec<u8>>,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let file = File::create(path).map_err(|e| err(&e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    let mut entries: Vec<(String, &[u8])> = vec![
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{id}.so"), lib),
+        ("documentation/index.html".into(), doc.as_bytes()),
+    ];
+    if let Some(r) = &reference {
+        entries.push((format!("documentation/{id}_ref.csv"), r));
+    }
+    for (name, bytes) in entries {
+        let o = if name.ends_with(".so") { opts.unix_permissions(0o755) } else { opts };
+        zip.start_file(name, o).map_err(|e| err(&e))?;
+        zip.write_all(bytes).map_err(|e| err(&e))?;
+    }
+    zip.finish().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// `documentation/index.html`: the variables of the modelDescription as a table.
+fn documentation(m: &md::ModelDescription) -> String {
+    let mut rows = String::new();
+    for v in &m.model_variables.variables {
+        let (ty, a) = match v.typed() {
+            Some((t, a)) => (t.xml_name(), (a.start.clone(), a.unit.clone(), a.display_unit.clone())),
+            None => ("?", (None, None, None)),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&v.name),
+            v.value_reference,
+            v.causality(),
+            v.variability(),
+            ty,
+            esc(a.0.as_deref().unwrap_or("")),
+            esc(&[a.1.unwrap_or_default(), a.2.map(|d| format!(" (display {d})")).unwrap_or_default()].concat()),
+            esc(v.description.as_deref().unwrap_or("")),
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{name}</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}}</style>
+</head><body>
+<h1>{name}</h1>
+<p>FMI 2.0 Co-Simulation FMU of the fescycle project (open FES-cycling co-simulation). GUID <code>{guid}</code>.
+Every value is SI (angles in rad, speeds in rad/s; display units deg and rpm are declared), except
+stimulation pulse width in microseconds and frequency in Hz. Set parameters before
+<code>fmi2ExitInitializationMode</code> (tunable ones also between steps); invalid parameters make
+<code>fmi2ExitInitializationMode</code> fail with a message naming them.
+FMU state get/set/serialize is supported; directional and output derivatives are not.</p>
+<table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>start</th><th>unit</th><th>description</th></tr>
+{rows}</table>
+</body></html>
+"#,
+        name = esc(&m.model_name),
+        guid = esc(&m.guid),
+    )
+}

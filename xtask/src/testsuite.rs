@@ -1,0 +1,112 @@
+//! `cargo xtask test`: the project's whole test suite, runnable on a fresh machine.
+//!
+//! 1. package the three FMUs (release build) into `target/fmu`;
+//! 2. create the Python virtual environment `.venv` from `tests/python/requirements.txt`
+//!    (FMPy, lxml for schema validation, pytest, and the `libclang` wheel);
+//! 3. point bindgen (used by the `fmi` crate of the conformance harness) at libclang: an
+//!    existing `LIBCLANG_PATH`, else the wheel's library, with the C compiler's own
+//!    `stddef.h` directory added since the wheel ships no clang resource headers;
+//! 4. `cargo test --workspace` (unit, physics, FMU-level and conformance tests);
+//! 5. the FMPy tests in `tests/python`.
+//!
+//! Every step runs even when an earlier one fails; the exit code is non-zero if any failed.
+
+use crate::{package, root, target_dir};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn step(name: &str, cmd: &mut Command) -> bool {
+    eprintln!("==> {name}");
+    match cmd.status() {
+        Ok(s) if s.success() => true,
+        Ok(s) => {
+            eprintln!("==> {name}: FAILED ({s})");
+            false
+        }
+        Err(e) => {
+            eprintln!("==> {name}: cannot start: {e}");
+            false
+        }
+    }
+}
+
+fn output(cmd: &mut Command) -> Option<String> {
+    let o = cmd.output().ok()?;
+    o.status.success().then(|| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
+/// Create or update `.venv`; returns its Python.
+fn venv() -> Result<PathBuf, String> {
+    let dir = root().join(".venv");
+    let python = dir.join("bin").join("python");
+    if !python.exists() {
+        let py = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        if !step("create .venv", Command::new(&py).args(["-m", "venv"]).arg(&dir)) {
+            return Err(format!("cannot create a virtual environment with {py} -m venv"));
+        }
+    }
+    let req = root().join("tests").join("python").join("requirements.txt");
+    let stamp = dir.join(".requirements-installed");
+    let current = std::fs::read_to_string(&req).map_err(|e| format!("cannot read {}: {e}", req.display()))?;
+    if std::fs::read_to_string(&stamp).ok().as_deref() != Some(current.as_str()) {
+        if !step(
+            "pip install -r tests/python/requirements.txt",
+            Command::new(&python).args(["-m", "pip", "install", "--quiet", "-r"]).arg(&req),
+        ) {
+            return Err("pip install of the test requirements failed".into());
+        }
+        let _ = std::fs::write(&stamp, current);
+    }
+    Ok(python)
+}
+
+/// Environment for bindgen: (LIBCLANG_PATH, BINDGEN_EXTRA_CLANG_ARGS) to set, if needed.
+fn libclang_env(python: &Path) -> Vec<(String, String)> {
+    let mut env = Vec::new();
+    if std::env::var_os("LIBCLANG_PATH").is_none() {
+        if let Some(dir) = output(Command::new(python).args([
+            "-c",
+            "import clang, os; print(os.path.join(os.path.dirname(clang.__file__), 'native'))",
+        ])) {
+            env.push(("LIBCLANG_PATH".into(), dir));
+        }
+    }
+    if std::env::var_os("BINDGEN_EXTRA_CLANG_ARGS").is_none() {
+        if let Some(inc) = output(Command::new("cc").arg("-print-file-name=include")) {
+            env.push(("BINDGEN_EXTRA_CLANG_ARGS".into(), format!("-I{inc}")));
+        }
+    }
+    env
+}
+
+pub fn run(python_tests: bool) -> Result<(), String> {
+    let fmu_dir = target_dir().join("fmu");
+    eprintln!("==> package the FMUs into {}", fmu_dir.display());
+    package::package(&fmu_dir)?;
+    let python = venv()?;
+    let mut failures = Vec::new();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut test = Command::new(&cargo);
+    test.current_dir(root()).args(["test", "--workspace"]).env("FES_FMU_DIR", &fmu_dir);
+    for (k, v) in libclang_env(&python) {
+        test.env(k, v);
+    }
+    if !step("cargo test --workspace", &mut test) {
+        failures.push("cargo test");
+    }
+    if python_tests {
+        let mut py = Command::new(&python);
+        py.current_dir(root())
+            .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
+            .env("FES_FMU_DIR", &fmu_dir);
+        if !step("pytest tests/python (FMPy)", &mut py) {
+            failures.push("pytest");
+        }
+    }
+    if failures.is_empty() {
+        eprintln!("==> all test steps passed");
+        Ok(())
+    } else {
+        Err(format!("failed: {}", failures.join(", ")))
+    }
+}
