@@ -4,7 +4,7 @@
 //! truth), `binaries/linux64/<modelIdentifier>.so` (no `lib` prefix, as FMI requires) and
 //! `documentation/index.html` (generated from the modelDescription: every variable with its
 //! causality, variability, start value, unit and description), plus the reference result
-//! `documentation/<model>_ref.csv` when one exists. Timestamps are fixed so the archive is
+//! `documentation/<model>_in.csv` and `<model>_ref.csv` when they exist. Timestamps are fixed so the archive is
 //! reproducible.
 
 use crate::{root, target_dir, FMUS};
@@ -36,8 +36,9 @@ pub fn package(out: &Path) -> Result<Vec<PathBuf>, String> {
         let so = target_dir().join("release").join(format!("lib{id}.so"));
         let lib = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
         let reference = root().join("modelDescriptions").join(format!("{id}_ref.csv"));
+        let inputs = root().join("modelDescriptions").join(format!("{id}_in.csv"));
         let fmu = out.join(format!("{id}.fmu"));
-        write_fmu(&fmu, id, &xml, &lib, &documentation(&parsed), fs::read(&reference).ok())?;
+        write_fmu(&fmu, id, &xml, &lib, &documentation(&parsed), fs::read(&reference).ok(), fs::read(&inputs).ok())?;
         written.push(fmu);
     }
     Ok(written)
@@ -50,6 +51,7 @@ fn write_fmu(
     lib: &[u8],
     doc: &str,
     reference: Option<Vec<u8>>,
+    inputs: Option<Vec<u8>>,
 ) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     let file = File::create(path).map_err(|e| err(&e))?;
@@ -64,6 +66,9 @@ fn write_fmu(
     ];
     if let Some(r) = &reference {
         entries.push((format!("documentation/{id}_ref.csv"), r));
+    }
+    if let Some(i) = &inputs {
+        entries.push((format!("documentation/{id}_in.csv"), i));
     }
     for (name, bytes) in entries {
         let o = if name.ends_with(".so") { opts.unix_permissions(0o755) } else { opts };

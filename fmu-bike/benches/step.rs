@@ -1,0 +1,64 @@
+//! Cost of one 5 ms fmi2DoStep of fes_bike through the safe FMI state machine (with the
+//! set/get a master does each step), and of the bare physics step.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use fmi2_export::{Instance, Status};
+use fmu_bike::dynamics::{Inputs, Plant, PlantParams};
+use fmu_bike::fmu::{vr, BikeFmu};
+use std::hint::black_box;
+
+/// A crude cadence loop so the crank keeps pedalling at about 35 rpm however long it runs.
+fn knee_torque(angle: f64, speed: f64) -> f64 {
+    let err = 35.0 * std::f64::consts::PI / 30.0 - speed;
+    if (0.2..2.2).contains(&angle) { (20.0 + 30.0 * err).clamp(0.0, 40.0) } else { 0.0 }
+}
+
+fn instance(clutch_model: i32) -> Instance<BikeFmu> {
+    let mut inst = Instance::<BikeFmu>::new("bench");
+    assert_eq!(inst.set_integer(&[vr::CLUTCH_MODEL], &[clutch_model]), Status::Ok);
+    assert_eq!(inst.set_real(&[vr::INITIAL_CRANK_SPEED], &[3.7]), Status::Ok);
+    inst.setup_experiment(0.0, None);
+    inst.enter_initialization_mode();
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    inst
+}
+
+fn bench_fmu(c: &mut Criterion, name: &str, clutch_model: i32) {
+    let mut inst = instance(clutch_model);
+    let mut t = 0.0;
+    let mut k = 0u64;
+    let mut out = [0.0; 3];
+    let outs = [vr::CRANK_ANGLE, vr::CRANK_SPEED, vr::FLYWHEEL_SPEED_REFERRED];
+    let ins = [vr::RIGHT_KNEE_EXTENSION_TORQUE, vr::LEFT_KNEE_EXTENSION_TORQUE];
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            inst.get_real(&outs, &mut out);
+            let left = (out[0] + std::f64::consts::PI) % (2.0 * std::f64::consts::PI);
+            inst.set_real(&ins, &[knee_torque(out[0], out[1]), knee_torque(left, out[1])]);
+            // engage when the crank is faster than the referred flywheel, every other tick
+            inst.set_boolean(&[vr::CLUTCH_COMMAND], &[k % 2 == 0 && out[1] > out[2]]);
+            let s = inst.do_step(t, 0.005);
+            debug_assert_eq!(s, Status::Ok);
+            t += 0.005;
+            k += 1;
+            black_box(s)
+        })
+    });
+}
+
+fn benches(c: &mut Criterion) {
+    bench_fmu(c, "fes_bike doStep 5 ms (rigid clutch, set+get)", 0);
+    bench_fmu(c, "fes_bike doStep 5 ms (friction clutch, set+get)", 1);
+    let plant = Plant::new(PlantParams { initial_crank_speed: 3.7, ..Default::default() }).unwrap();
+    let u = Inputs { right_knee_extension_torque: 10.0, ..Default::default() };
+    c.bench_function("plant step 5 ms (physics only)", |b| {
+        b.iter_batched_ref(|| plant.clone(), |p| p.step(black_box(0.005), &u), criterion::BatchSize::SmallInput)
+    });
+    c.bench_function("plant pose + derivatives (one evaluation)", |b| {
+        let x = plant.x;
+        b.iter(|| black_box(plant.eval(black_box(&x), plant.coupling, 0.0, &u)))
+    });
+}
+
+criterion_group!(step, benches);
+criterion_main!(step);

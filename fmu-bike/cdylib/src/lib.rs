@@ -1,0 +1,1 @@
+fmi2_export::export_fmu!(fmu_bike::fmu::BikeFmu);

@@ -1,0 +1,168 @@
+//! Bearing friction, flywheel, gear and clutch parameters (thesis chapters 2.4, 5.2, 5.4,
+//! Appendix A.3-A.4; SPEC section 4).
+//!
+//! - Crank bearing: the thesis's vN4D ball-bearing friction, rotational coefficient 0.0015 at
+//!   an effective radius 0.01 m (ch. 2.4): `T = mu * r_b * F_n`. vN4D used the bearing
+//!   reaction force as F_n; this model uses a constant `bearing_load` (default 200 N: the
+//!   weight of both shank-feet and half the thighs resting on the pedals, about 150 N, plus
+//!   the crank assembly), giving 0.003 N m. Regularised as `T tanh(w / w_s)` so the integrator
+//!   stays smooth (`friction_smoothing_speed` w_s, default 0.01 rad/s = 0.1 rpm).
+//! - Flywheel: solid disc, `I_f = m r^2 / 2` (eq. 5.5); chapters 5-6 use 5 kg, 0.2 m.
+//!   Bearing friction `flywheel_friction_torque` default 0.005 N m (not in the thesis, whose
+//!   flywheel was frictionless; a ball-bearing disc of this size spins down from 60 rpm in
+//!   about two minutes with it), same regularisation.
+//! - Gear ratio R = crank speed / flywheel speed (eq. A.16 with the crank as input gear);
+//!   ideal gear (efficiency h = 1, as the thesis assumes), referred inertia `I_f / R^2`
+//!   (eq. 5.11 / A.25). The flywheel torque is `R` times the crank-side clutch torque
+//!   (eq. A.17-A.18).
+//! - Clutch: `rigid` = the thesis's on/off rigid constraint; `friction` = an electromagnetic
+//!   friction-plate clutch (Appendix A.3.2; beyond the thesis) whose engagement follows the
+//!   command with a first-order lag `clutch_time_constant` (default 0.02 s, typical of small
+//!   electromagnetic clutches) and whose transmitted torque is limited to
+//!   `engagement * clutch_torque_capacity` (default 10 N m, on the crank side: enough to
+//!   hold the referred 5 kg flywheel against the crank accelerations of FES cycling, of the
+//!   order of the knee torques).
+
+use serde::{Deserialize, Serialize};
+
+/// Clutch model (FMU parameter `clutch_model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ClutchModel {
+    Rigid,
+    Friction,
+}
+
+impl ClutchModel {
+    pub fn from_int(i: i32) -> Result<Self, String> {
+        match i {
+            0 => Ok(ClutchModel::Rigid),
+            1 => Ok(ClutchModel::Friction),
+            _ => Err(format!("clutch_model = {i} is invalid: allowed 0 (rigid), 1 (friction)")),
+        }
+    }
+}
+
+/// Regularised Coulomb friction torque `t0 * tanh(w / ws)`.
+#[inline]
+pub fn smooth_friction(t0: f64, w: f64, ws: f64) -> f64 {
+    if t0 == 0.0 {
+        0.0
+    } else {
+        t0 * (w / ws).tanh()
+    }
+}
+
+/// Crank bearing friction (FMU parameters).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BearingParams {
+    /// Rotational friction coefficient (-), 0.0015 (ch. 2.4).
+    pub coefficient: f64,
+    /// Effective radius (m), 0.01 (ch. 2.4).
+    pub radius: f64,
+    /// Normal load on the bearing (N), 200 (see module docs).
+    pub load: f64,
+    /// Regularisation speed w_s of all Coulomb friction (rad/s), 0.01.
+    pub smoothing_speed: f64,
+}
+
+impl Default for BearingParams {
+    fn default() -> Self {
+        BearingParams { coefficient: 0.0015, radius: 0.01, load: 200.0, smoothing_speed: 0.01 }
+    }
+}
+
+impl BearingParams {
+    pub fn torque(&self) -> f64 {
+        self.coefficient * self.radius * self.load
+    }
+    pub fn validate(&self) -> Result<(), String> {
+        let chk = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} {unit} is invalid: allowed range [{lo}, {hi}] {unit}"))
+            }
+        };
+        chk("bearing_friction_coefficient", self.coefficient, 0.0, 1.0, "")?;
+        chk("bearing_radius", self.radius, 0.0, 1.0, "m")?;
+        chk("bearing_load", self.load, 0.0, 1e5, "N")?;
+        if !(self.smoothing_speed.is_finite() && self.smoothing_speed > 0.0 && self.smoothing_speed <= 10.0) {
+            return Err(format!(
+                "friction_smoothing_speed = {} rad/s is invalid: must be > 0 and <= 10 rad/s",
+                self.smoothing_speed
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Flywheel, gear and clutch (FMU parameters).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlywheelParams {
+    /// false: no flywheel, the clutch command is ignored.
+    pub enabled: bool,
+    /// Disc mass (kg), 5 (ch. 5-6; GA parameter K10).
+    pub mass: f64,
+    /// Disc radius (m), 0.2.
+    pub radius: f64,
+    /// R = crank speed / flywheel speed, 0.83 (best of ch. 5.6).
+    pub gear_ratio: f64,
+    /// Flywheel bearing friction (N m), 0.005.
+    pub friction_torque: f64,
+    pub clutch_model: ClutchModel,
+    /// Friction clutch torque capacity on the crank side (N m), 10.
+    pub clutch_torque_capacity: f64,
+    /// Friction clutch engagement time constant (s), 0.02.
+    pub clutch_time_constant: f64,
+}
+
+impl Default for FlywheelParams {
+    fn default() -> Self {
+        FlywheelParams {
+            enabled: true,
+            mass: 5.0,
+            radius: 0.2,
+            gear_ratio: 0.83,
+            friction_torque: 0.005,
+            clutch_model: ClutchModel::Rigid,
+            clutch_torque_capacity: 10.0,
+            clutch_time_constant: 0.02,
+        }
+    }
+}
+
+impl FlywheelParams {
+    /// Solid-disc inertia `m r^2 / 2` (eq. 5.5).
+    pub fn inertia(&self) -> f64 {
+        0.5 * self.mass * self.radius * self.radius
+    }
+    /// Inertia referred to the crank, `I_f / R^2` (eq. 5.11 with h = 1).
+    pub fn referred_inertia(&self) -> f64 {
+        self.inertia() / (self.gear_ratio * self.gear_ratio)
+    }
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |name: &str, v: f64, hi: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 && v <= hi {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} {unit} is invalid: must be > 0 and <= {hi} {unit}"))
+            }
+        };
+        pos("flywheel_mass", self.mass, 1000.0, "kg")?;
+        pos("flywheel_radius", self.radius, 5.0, "m")?;
+        pos("gear_ratio", self.gear_ratio, 100.0, "")?;
+        pos("clutch_time_constant", self.clutch_time_constant, 100.0, "s")?;
+        if !(self.gear_ratio >= 0.01) {
+            return Err(format!("gear_ratio = {} is invalid: allowed range [0.01, 100]", self.gear_ratio));
+        }
+        for (name, v) in [
+            ("flywheel_friction_torque", self.friction_torque),
+            ("clutch_torque_capacity", self.clutch_torque_capacity),
+        ] {
+            if !(v.is_finite() && (0.0..=1e4).contains(&v)) {
+                return Err(format!("{name} = {v} N.m is invalid: allowed range [0, 10000] N.m"));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,700 @@
+//! Crank dynamics with flywheel, gear and clutch (SPEC section 4; thesis ch. 2.4, 5.2, A.3-A.4).
+//!
+//! One degree of freedom theta while the flywheel is coupled or absent, two while it is free
+//! or slipping. With `I(theta)` the crank-referred inertia of legs + crank (see
+//! `kinematics`):
+//!
+//! `I theta'' + 0.5 I'(theta) theta'^2 = Q_gravity + sum_j tau_j dphi_j/dtheta - T_bearing
+//!  - T_load - T_clutch (+ T_drive)`,   `I_f w_f' = -T_flywheel_friction + R T_clutch`,
+//!
+//! with `tau_j` the flexion torques (passive elastic + viscous + muscle: knee extension acts
+//! as negative flexion), `Q_gravity = -g d(sum m y)/dtheta`. Coupled (clutch locked):
+//! `(I + I_f/R^2) theta'' + 0.5 I' theta'^2 = ... - T_flywheel_friction / R` (eq. 5.11).
+//!
+//! Fixed-step explicit Runge-Kutta (5th-order Dormand-Prince by default, classic RK4 on
+//! request, see [`Order`]) with `n = ceil(h / max_internal_step)` equal sub-steps per
+//! communication step, so any step length is handled exactly. Alongside the mechanics it
+//! integrates the work terms (elastic, dissipated, clutch slip, muscle, load, drive work), so
+//! `KE + PE + E_elastic + E_dissipated + E_clutch - W_muscle + W_load - W_drive` is constant
+//! up to the integration error (about 1e-11 relative over 10 s at 1 ms) and the audit is
+//! exact in that sense.
+//!
+//! Clutch:
+//! - rigid: on engagement with differing speeds the speeds equalise at once, conserving
+//!   `I w + (I_f / R) w_f = (I + I_f / R^2) w'`; the kinetic energy lost,
+//!   `0.5 I (I_f/R^2) / (I + I_f/R^2) (w - R w_f)^2`, is added to the clutch dissipation.
+//!   Then locked until released. In drive mode the crank has unbounded inertia, so the
+//!   flywheel jumps to `w / R` and the drive supplies the impulse.
+//! - friction: engagement `e' = (command - e) / tau_c` (solved exactly), capacity
+//!   `e * clutch_torque_capacity`. Stick-slip (Karnopp) handling: while locked the constraint
+//!   torque is checked at every Runge-Kutta stage; when it would exceed the capacity the break-away
+//!   instant is located by bisection and the step continues slipping (two DOF, torque =
+//!   capacity in the slip direction, `T * slip` dissipated); a slip that reaches zero is
+//!   located the same way and the clutch locks again if the capacity holds.
+
+use crate::drivetrain::{smooth_friction, BearingParams, ClutchModel, FlywheelParams};
+use crate::kinematics::{Geometry, LegKinematics, Pose};
+use crate::passive::PassiveParams;
+use serde::{Deserialize, Serialize};
+
+/// Everything the plant needs, copied at initialisation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    pub geometry: Geometry,
+    pub passive: PassiveParams,
+    pub bearing: BearingParams,
+    pub flywheel: FlywheelParams,
+    /// Gravitational acceleration (m/s^2), 9.81; 0 for the inertia measurement (eq. 5.3).
+    pub gravity: f64,
+    /// Crank driven at `drive_cadence` (kinematic), as the thesis's motor (ch. 3.2).
+    pub drive_mode: bool,
+    /// rad/s, 35 rpm.
+    pub drive_cadence: f64,
+    pub initial_crank_angle: f64,
+    pub initial_crank_speed: f64,
+    pub initial_flywheel_speed: f64,
+    /// Upper bound of the internal step (s), 0.001.
+    pub max_internal_step: f64,
+    /// Internal Runge-Kutta method, default 5th order (see [`Order`]).
+    pub integrator_order: Order,
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        PlantParams {
+            geometry: Geometry::default(),
+            passive: PassiveParams::default(),
+            bearing: BearingParams::default(),
+            flywheel: FlywheelParams::default(),
+            gravity: 9.81,
+            drive_mode: false,
+            drive_cadence: 35.0 * std::f64::consts::PI / 30.0,
+            initial_crank_angle: 110f64.to_radians(),
+            initial_crank_speed: 0.0,
+            initial_flywheel_speed: 0.0,
+            max_internal_step: 0.001,
+            integrator_order: Order::Dp5,
+        }
+    }
+}
+
+impl PlantParams {
+    pub fn validate(&self) -> Result<(), String> {
+        self.passive.validate()?;
+        self.bearing.validate()?;
+        self.flywheel.validate()?;
+        let fin = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} {unit} is invalid: allowed range [{lo}, {hi}] {unit}"))
+            }
+        };
+        fin("gravity", self.gravity, 0.0, 100.0, "m/s2")?;
+        fin("drive_cadence", self.drive_cadence, -100.0, 100.0, "rad/s")?;
+        fin("initial_crank_angle", self.initial_crank_angle, -1e3, 1e3, "rad")?;
+        fin("initial_crank_speed", self.initial_crank_speed, -100.0, 100.0, "rad/s")?;
+        fin("initial_flywheel_speed", self.initial_flywheel_speed, -1000.0, 1000.0, "rad/s")?;
+        if !(self.max_internal_step.is_finite()
+            && self.max_internal_step >= 1e-6
+            && self.max_internal_step <= 0.1)
+        {
+            return Err(format!(
+                "max_internal_step = {} s is invalid: allowed range [1e-6, 0.1] s",
+                self.max_internal_step
+            ));
+        }
+        self.geometry.validate()
+    }
+}
+
+/// Inputs held constant over a communication step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub right_knee_extension_torque: f64,
+    pub right_hip_flexion_torque: f64,
+    pub left_knee_extension_torque: f64,
+    pub left_hip_flexion_torque: f64,
+    pub load_torque: f64,
+    pub clutch_command: bool,
+}
+
+impl Inputs {
+    /// Reject non-finite or absurd inputs; the message names the input.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("right_knee_extension_torque", self.right_knee_extension_torque),
+            ("right_hip_flexion_torque", self.right_hip_flexion_torque),
+            ("left_knee_extension_torque", self.left_knee_extension_torque),
+            ("left_hip_flexion_torque", self.left_hip_flexion_torque),
+            ("load_torque", self.load_torque),
+        ] {
+            if !(v.is_finite() && v.abs() <= 1e4) {
+                return Err(format!("input {name} = {v} N.m is invalid: must be finite, |value| <= 10000 N.m"));
+            }
+        }
+        Ok(())
+    }
+}
+
+// state vector layout
+pub const TH: usize = 0;
+pub const W: usize = 1;
+pub const THF: usize = 2;
+pub const WF: usize = 3;
+pub const E_EL: usize = 4;
+pub const E_DISS: usize = 5;
+pub const E_CL: usize = 6;
+pub const W_MUS: usize = 7;
+pub const W_LOAD: usize = 8;
+pub const W_DRV: usize = 9;
+pub const N: usize = 10;
+type X = [f64; N];
+
+/// How the clutch couples crank and flywheel during an interval.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Coupling {
+    /// No torque (released, or no flywheel).
+    Open,
+    /// Rigidly coupled, `w = R w_f`.
+    Locked,
+    /// Slipping with `sign(w - R w_f) = sigma` (+1 or -1), torque = capacity.
+    Slipping(i8),
+}
+
+/// A momentum-conserving lock: the figures a test or an auditor wants.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LockJump {
+    pub crank_inertia: f64,
+    pub referred_flywheel_inertia: f64,
+    pub crank_speed_before: f64,
+    pub flywheel_speed_before: f64,
+    pub crank_speed_after: f64,
+    pub flywheel_speed_after: f64,
+    /// `I w + (I_f/R) w_f` before and after.
+    pub momentum_before: f64,
+    pub momentum_after: f64,
+    pub energy_lost: f64,
+}
+
+/// Everything evaluated at one state (derivatives and the quantities the outputs need).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eval {
+    pub pose: Pose,
+    pub dx: X,
+    pub crank_acceleration: f64,
+    pub flywheel_acceleration: f64,
+    /// Clutch torque on the crank side (crank -> flywheel positive).
+    pub clutch_torque: f64,
+    pub drive_torque: f64,
+    pub muscle_power: f64,
+    /// Joint speeds (right knee, right hip, left knee, left hip).
+    pub joint_speeds: [f64; 4],
+}
+
+/// The crank-flywheel plant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    pub p: PlantParams,
+    pub kin: LegKinematics,
+    pub x: X,
+    pub coupling: Coupling,
+    /// Friction clutch engagement 0..1 (rigid: 0 or 1).
+    pub engagement: f64,
+    pub command: bool,
+    pub engagements: u32,
+    pub last_jump: Option<LockJump>,
+    /// Largest excess of the locked friction clutch's constraint torque over its capacity
+    /// seen at any accepted Runge-Kutta stage (N m; <= 0 means the capacity always held). The
+    /// break-away point is bracketed to 2^-40 of a step, so this stays at round-off level.
+    pub max_capacity_excess: f64,
+    /// Total mechanical energy + work terms at the start (for the audit output).
+    pub energy0: f64,
+    pub time: f64,
+    i_f: f64,
+    i_fr: f64,
+}
+
+/// Capacity below which the friction clutch counts as open (N m).
+const CAP_EPS: f64 = 1e-9;
+const BISECT: usize = 40;
+
+/// Internal integrator (FMU parameter `integrator_order`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Order {
+    /// Classic 4th-order Runge-Kutta (4 stages).
+    Rk4,
+    /// Dormand-Prince 5th-order solution used at a fixed step (6 stages; the default).
+    ///
+    /// A 4th-order method changes by asymptotically exactly 1/16 when the step is halved, so
+    /// "less than 1/16" (the convergence check) holds for RK4 only by the sign of its
+    /// 5th-order error term (measured here: 0.0624 with damping, 0.0636-0.0651 without).
+    /// The 5th-order default meets it with margin (about 1/32) for 1.5 times the work.
+    Dp5,
+}
+
+impl Order {
+    pub fn from_int(i: i32) -> Result<Self, String> {
+        match i {
+            4 => Ok(Order::Rk4),
+            5 => Ok(Order::Dp5),
+            _ => Err(format!(
+                "integrator_order = {i} is invalid: allowed 4 (classic RK4), 5 (Dormand-Prince 5th order)"
+            )),
+        }
+    }
+}
+
+/// An explicit Runge-Kutta tableau with up to 6 stages.
+struct Tableau {
+    stages: usize,
+    c: [f64; 6],
+    a: [[f64; 6]; 6],
+    b: [f64; 6],
+}
+
+const RK4: Tableau = Tableau {
+    stages: 4,
+    c: [0.0, 0.5, 0.5, 1.0, 0.0, 0.0],
+    a: [
+        [0.0; 6],
+        [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+        [0.0; 6],
+        [0.0; 6],
+    ],
+    b: [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 0.0, 0.0],
+};
+
+/// Dormand & Prince (1980) RK5(4)7M, 5th-order weights (the 7th, FSAL stage has weight 0).
+const DP5: Tableau = Tableau {
+    stages: 6,
+    c: [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0],
+    a: [
+        [0.0; 6],
+        [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+        [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+        [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+    ],
+    b: [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+};
+
+impl Plant {
+    pub fn new(p: PlantParams) -> Result<Self, String> {
+        p.validate()?;
+        let kin = LegKinematics::new(&p.geometry);
+        let mut x = [0.0; N];
+        x[TH] = p.initial_crank_angle;
+        x[W] = if p.drive_mode { p.drive_cadence } else { p.initial_crank_speed };
+        x[WF] = if p.flywheel.enabled { p.initial_flywheel_speed } else { 0.0 };
+        let i_f = if p.flywheel.enabled { p.flywheel.inertia() } else { 0.0 };
+        let i_fr = if p.flywheel.enabled { p.flywheel.referred_inertia() } else { 0.0 };
+        let mut plant = Plant {
+            p,
+            kin,
+            x,
+            coupling: Coupling::Open,
+            engagement: 0.0,
+            command: false,
+            engagements: 0,
+            last_jump: None,
+            max_capacity_excess: f64::NEG_INFINITY,
+            energy0: 0.0,
+            time: 0.0,
+            i_f,
+            i_fr,
+        };
+        plant.energy0 = plant.energy_total();
+        Ok(plant)
+    }
+
+    pub fn flywheel_inertia(&self) -> f64 {
+        self.i_f
+    }
+
+    /// Kinetic energy of legs, crank and flywheel (J).
+    pub fn kinetic_energy(&self) -> f64 {
+        let pose = self.kin.pose(self.x[TH]);
+        0.5 * pose.inertia * self.x[W] * self.x[W] + self.flywheel_energy()
+    }
+    pub fn flywheel_energy(&self) -> f64 {
+        0.5 * self.i_f * self.x[WF] * self.x[WF]
+    }
+    /// Gravitational potential of the legs, zero at hip height (J).
+    pub fn potential_energy(&self) -> f64 {
+        self.p.gravity * self.kin.pose(self.x[TH]).mass_height.v
+    }
+    /// KE + PE + E_elastic + E_dissipated + E_clutch - W_muscle + W_load - W_drive.
+    pub fn energy_total(&self) -> f64 {
+        self.kinetic_energy() + self.potential_energy() + self.x[E_EL] + self.x[E_DISS] + self.x[E_CL]
+            - self.x[W_MUS]
+            + self.x[W_LOAD]
+            - self.x[W_DRV]
+    }
+    /// Change of [`Plant::energy_total`] since the start (0 up to the integration error).
+    pub fn energy_balance_error(&self) -> f64 {
+        self.energy_total() - self.energy0
+    }
+
+    /// Capacity of the clutch at time `s` into an interval starting with engagement `e0`.
+    #[inline]
+    fn capacity(&self, e0: f64, s: f64) -> f64 {
+        let fw = &self.p.flywheel;
+        let cmd = if self.command { 1.0 } else { 0.0 };
+        let e = cmd + (e0 - cmd) * (-s / fw.clutch_time_constant).exp();
+        e * fw.clutch_torque_capacity
+    }
+
+    /// Derivatives and auxiliary quantities at state `x` with the given coupling and clutch
+    /// capacity.
+    pub fn eval(&self, x: &X, coupling: Coupling, cap: f64, u: &Inputs) -> Eval {
+        let p = &self.p;
+        let pose = self.kin.pose(x[TH]);
+        let w = x[W];
+        let wf = x[WF];
+        let (r, l) = (&pose.right, &pose.left);
+        let jac = [r.knee.d, r.hip.d, l.knee.d, l.hip.d];
+        let sp = [jac[0] * w, jac[1] * w, jac[2] * w, jac[3] * w];
+        let (ekr, ehr) = p.passive.elastic(r.knee.v, r.hip.v);
+        let (ekl, ehl) = p.passive.elastic(l.knee.v, l.hip.v);
+        let el = [ekr, ehr, ekl, ehl];
+        let (ck, ch) = p.passive.damping();
+        let damp = [ck, ch, ck, ch];
+        let mus = [
+            -u.right_knee_extension_torque,
+            u.right_hip_flexion_torque,
+            -u.left_knee_extension_torque,
+            u.left_hip_flexion_torque,
+        ];
+        let mut q_joint = 0.0;
+        let mut p_el = 0.0;
+        let mut p_damp = 0.0;
+        let mut p_mus = 0.0;
+        for j in 0..4 {
+            q_joint += (el[j] - damp[j] * sp[j] + mus[j]) * jac[j];
+            p_el += el[j] * sp[j];
+            p_damp += damp[j] * sp[j] * sp[j];
+            p_mus += mus[j] * sp[j];
+        }
+        let q_g = -p.gravity * pose.mass_height.d;
+        let ws = p.bearing.smoothing_speed;
+        let t_b = smooth_friction(p.bearing.torque(), w, ws);
+        let fw_on = p.flywheel.enabled;
+        let t_ff = if fw_on { smooth_friction(p.flywheel.friction_torque, wf, ws) } else { 0.0 };
+        let rr = p.flywheel.gear_ratio;
+        // crank generalized force without clutch and inertia terms
+        let q = q_joint + q_g - t_b - u.load_torque - 0.5 * pose.inertia_d * w * w;
+        let (acc, accf, t_c, t_drive);
+        match coupling {
+            Coupling::Locked if fw_on => {
+                let itot = pose.inertia + self.i_fr;
+                let a = if p.drive_mode { 0.0 } else { (q - t_ff / rr) / itot };
+                acc = a;
+                accf = a / rr;
+                t_c = self.i_fr * a + t_ff / rr;
+                t_drive = if p.drive_mode { itot * a - (q - t_ff / rr) } else { 0.0 };
+            }
+            Coupling::Slipping(sigma) if fw_on => {
+                t_c = sigma as f64 * cap;
+                let a = if p.drive_mode { 0.0 } else { (q - t_c) / pose.inertia };
+                acc = a;
+                accf = (rr * t_c - t_ff) / self.i_f;
+                t_drive = if p.drive_mode { t_c - q } else { 0.0 };
+            }
+            _ => {
+                t_c = 0.0;
+                let a = if p.drive_mode { 0.0 } else { q / pose.inertia };
+                acc = a;
+                accf = if fw_on { -t_ff / self.i_f } else { 0.0 };
+                t_drive = if p.drive_mode { -q } else { 0.0 };
+            }
+        }
+        let slip = w - rr * wf;
+        let mut dx = [0.0; N];
+        dx[TH] = w;
+        dx[W] = acc;
+        dx[THF] = wf;
+        dx[WF] = accf;
+        dx[E_EL] = -p_el;
+        dx[E_DISS] = p_damp + t_b * w + t_ff * wf;
+        dx[E_CL] = if matches!(coupling, Coupling::Slipping(_)) { t_c * slip } else { 0.0 };
+        dx[W_MUS] = p_mus;
+        dx[W_LOAD] = u.load_torque * w;
+        dx[W_DRV] = t_drive * w;
+        Eval {
+            pose,
+            dx,
+            crank_acceleration: acc,
+            flywheel_acceleration: accf,
+            clutch_torque: t_c,
+            drive_torque: t_drive,
+            muscle_power: p_mus,
+            joint_speeds: sp,
+        }
+    }
+
+    /// Evaluate at the current state with the current coupling.
+    pub fn eval_now(&self, u: &Inputs) -> Eval {
+        let cap = self.engagement * self.p.flywheel.clutch_torque_capacity;
+        self.eval(&self.x, self.coupling, cap, u)
+    }
+
+    /// One explicit Runge-Kutta step of length `h` from `x` (tableau by `integrator_order`)
+    /// with engagement `e0` at its start. Returns the new state and, when `check` is set (a
+    /// locked friction clutch), the largest excess of the constraint torque over the capacity
+    /// at any stage and at the end point (negative when it holds everywhere).
+    fn rk_step(&self, x: &X, h: f64, coupling: Coupling, e0: f64, u: &Inputs, check: bool) -> (X, f64) {
+        let tab = match self.p.integrator_order {
+            Order::Rk4 => &RK4,
+            Order::Dp5 => &DP5,
+        };
+        let friction = self.p.flywheel.clutch_model == ClutchModel::Friction;
+        let mut excess = f64::NEG_INFINITY;
+        let mut k = [[0.0; N]; 6];
+        let mut xt = [0.0; N];
+        for st in 0..tab.stages {
+            xt.copy_from_slice(x);
+            for j in 0..st {
+                let a = tab.a[st][j];
+                if a != 0.0 {
+                    for i in 0..N {
+                        xt[i] += h * a * k[j][i];
+                    }
+                }
+            }
+            let cap = if friction { self.capacity(e0, tab.c[st] * h) } else { 0.0 };
+            let ev = self.eval(&xt, coupling, cap, u);
+            if check {
+                excess = excess.max(ev.clutch_torque.abs() - cap);
+            }
+            k[st] = ev.dx;
+        }
+        let mut out = *x;
+        for st in 0..tab.stages {
+            let b = tab.b[st];
+            if b != 0.0 {
+                for i in 0..N {
+                    out[i] += h * b * k[st][i];
+                }
+            }
+        }
+        if check {
+            // the end point too (it is the next step's first stage)
+            let cap = if friction { self.capacity(e0, h) } else { 0.0 };
+            let ev = self.eval(&out, coupling, cap, u);
+            excess = excess.max(ev.clutch_torque.abs() - cap);
+        }
+        (out, excess)
+    }
+
+    fn engagement_after(&self, e0: f64, s: f64) -> f64 {
+        let cmd = if self.command { 1.0 } else { 0.0 };
+        cmd + (e0 - cmd) * (-s / self.p.flywheel.clutch_time_constant).exp()
+    }
+
+    /// Lock crank and flywheel conserving `I w + (I_f/R) w_f` (drive mode: the crank keeps its
+    /// prescribed speed and the drive supplies the impulse). Records the loss.
+    pub fn lock(&mut self) -> LockJump {
+        let rr = self.p.flywheel.gear_ratio;
+        let ic = self.kin.pose(self.x[TH]).inertia;
+        let (w, wf) = (self.x[W], self.x[WF]);
+        let slip = w - rr * wf;
+        let (w2, loss) = if self.p.drive_mode {
+            let loss = 0.5 * self.i_fr * slip * slip;
+            // drive work = impulse * speed = change of flywheel KE + loss
+            self.x[W_DRV] += w * self.i_fr * slip;
+            (w, loss)
+        } else {
+            let w2 = (ic * w + self.i_f / rr * wf) / (ic + self.i_fr);
+            (w2, 0.5 * ic * self.i_fr / (ic + self.i_fr) * slip * slip)
+        };
+        let jump = LockJump {
+            crank_inertia: ic,
+            referred_flywheel_inertia: self.i_fr,
+            crank_speed_before: w,
+            flywheel_speed_before: wf,
+            crank_speed_after: w2,
+            flywheel_speed_after: w2 / rr,
+            momentum_before: ic * w + self.i_f / rr * wf,
+            momentum_after: ic * w2 + self.i_f / rr * (w2 / rr),
+            energy_lost: loss,
+        };
+        self.x[W] = w2;
+        self.x[WF] = w2 / rr;
+        self.x[E_CL] += loss;
+        self.coupling = Coupling::Locked;
+        self.last_jump = Some(jump);
+        jump
+    }
+
+    /// Constraint torque the locked clutch would carry now, with capacity `cap`.
+    fn locked_torque(&self, u: &Inputs) -> f64 {
+        self.eval(&self.x, Coupling::Locked, 0.0, u).clutch_torque
+    }
+
+    /// Apply a new clutch command at the start of a communication step.
+    pub fn set_clutch_command(&mut self, cmd: bool) {
+        if !self.p.flywheel.enabled {
+            return;
+        }
+        if cmd && !self.command {
+            self.engagements += 1;
+        }
+        self.command = cmd;
+        if self.p.flywheel.clutch_model == ClutchModel::Rigid {
+            if cmd && self.coupling != Coupling::Locked {
+                self.engagement = 1.0;
+                self.lock();
+            } else if !cmd {
+                self.engagement = 0.0;
+                self.coupling = Coupling::Open;
+            }
+        }
+    }
+
+    /// Advance by `h` (> 0) with inputs `u` held. Errors if the state stops being finite.
+    pub fn step(&mut self, h: f64, u: &Inputs) -> Result<(), String> {
+        u.validate()?;
+        self.set_clutch_command(u.clutch_command);
+        let n = (h / self.p.max_internal_step - 1e-9).ceil().max(1.0);
+        let hi = h / n;
+        for _ in 0..n as u64 {
+            self.internal_step(hi, u);
+            if !self.x.iter().all(|v| v.is_finite()) {
+                return Err(format!(
+                    "fes_bike state became non-finite at t = {} s (crank speed {}, flywheel speed {})",
+                    self.time, self.x[W], self.x[WF]
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn internal_step(&mut self, h: f64, u: &Inputs) {
+        let friction = self.p.flywheel.enabled && self.p.flywheel.clutch_model == ClutchModel::Friction;
+        if !friction {
+            let (x, _) = self.rk_step(&self.x, h, self.coupling, self.engagement, u, false);
+            self.x = x;
+            self.time += h;
+            return;
+        }
+        let mut left = h;
+        // a few mode changes per internal step at most
+        for _ in 0..8 {
+            if left <= 0.0 {
+                break;
+            }
+            let e0 = self.engagement;
+            let cap_end = self.capacity(e0, left);
+            if self.capacity(e0, 0.0) < CAP_EPS && cap_end < CAP_EPS {
+                self.coupling = Coupling::Open;
+            } else if self.coupling == Coupling::Open {
+                let slip = self.x[W] - self.p.flywheel.gear_ratio * self.x[WF];
+                self.coupling = if slip > 0.0 {
+                    Coupling::Slipping(1)
+                } else if slip < 0.0 {
+                    Coupling::Slipping(-1)
+                } else {
+                    Coupling::Locked
+                };
+            }
+            let used = match self.coupling {
+                Coupling::Open => {
+                    let (x, _) = self.rk_step(&self.x, left, Coupling::Open, e0, u, false);
+                    self.x = x;
+                    left
+                }
+                Coupling::Locked => self.advance_locked(left, e0, u),
+                Coupling::Slipping(s) => self.advance_slipping(left, e0, s, u),
+            };
+            self.engagement = self.engagement_after(e0, used);
+            self.time += used;
+            left -= used;
+        }
+        if left > 0.0 {
+            // pathological chattering: finish the interval in the current mode
+            let (x, _) = self.rk_step(&self.x, left, self.coupling, self.engagement, u, false);
+            self.x = x;
+            self.engagement = self.engagement_after(self.engagement, left);
+            self.time += left;
+        }
+    }
+
+    /// Locked friction clutch: advance up to `h`; on break-away advance to it and switch to
+    /// slipping. Returns the time used.
+    fn advance_locked(&mut self, h: f64, e0: f64, u: &Inputs) -> f64 {
+        let (x, ex) = self.rk_step(&self.x, h, Coupling::Locked, e0, u, true);
+        if ex <= 0.0 {
+            self.x = x;
+            self.max_capacity_excess = self.max_capacity_excess.max(ex);
+            return h;
+        }
+        // break-away inside the step: bisection on the sub-step length; advance to the
+        // first failing length so the slip starts in the right direction
+        let cap0 = self.capacity(e0, 0.0);
+        let t0 = self.locked_torque(u);
+        let (mut lo, mut hi) = (0.0, h);
+        let mut x_hi = x;
+        let mut ex_hi = ex;
+        if t0.abs() <= cap0 {
+            for _ in 0..BISECT {
+                let mid = 0.5 * (lo + hi);
+                let (xm, exm) = self.rk_step(&self.x, mid, Coupling::Locked, e0, u, true);
+                if exm <= 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                    x_hi = xm;
+                    ex_hi = exm;
+                }
+            }
+            self.max_capacity_excess = self.max_capacity_excess.max(ex_hi);
+        } else {
+            hi = 0.0;
+            x_hi = self.x;
+        }
+        self.x = x_hi;
+        self.x[WF] = self.x[W] / self.p.flywheel.gear_ratio;
+        let tq = self.locked_torque(u);
+        self.coupling = Coupling::Slipping(if tq >= 0.0 { 1 } else { -1 });
+        hi
+    }
+
+    /// Slipping friction clutch: advance up to `h`; if the slip reaches zero, advance to that
+    /// instant and lock (or reverse). Returns the time used.
+    fn advance_slipping(&mut self, h: f64, e0: f64, sigma: i8, u: &Inputs) -> f64 {
+        let rr = self.p.flywheel.gear_ratio;
+        let sg = sigma as f64;
+        let c = Coupling::Slipping(sigma);
+        let (x, _) = self.rk_step(&self.x, h, c, e0, u, false);
+        if sg * (x[W] - rr * x[WF]) > 0.0 {
+            self.x = x;
+            return h;
+        }
+        let (mut lo, mut hi) = (0.0, h);
+        let mut x_lo = self.x;
+        for _ in 0..BISECT {
+            let mid = 0.5 * (lo + hi);
+            let (xm, _) = self.rk_step(&self.x, mid, c, e0, u, false);
+            if sg * (xm[W] - rr * xm[WF]) > 0.0 {
+                lo = mid;
+                x_lo = xm;
+            } else {
+                hi = mid;
+            }
+        }
+        self.x = x_lo;
+        // slip is now ~0 on the original side: lock (tiny loss recorded), then check capacity
+        let cap = self.capacity(e0, lo);
+        self.lock();
+        let tq = self.locked_torque(u);
+        if tq.abs() > cap {
+            self.coupling = Coupling::Slipping(if tq >= 0.0 { 1 } else { -1 });
+        }
+        // never return 0 so the caller's loop always progresses
+        lo.max(f64::MIN_POSITIVE)
+    }
+}
