@@ -12,7 +12,8 @@ pub mod model;
 pub mod variables;
 
 pub use model::{Context, Level, Model};
-pub use variables::{by_name, Causality, Start, Values, VarType, Variability, Variable};
+pub use variables::{by_name, Causality, Num, Start, Values, VarType, Variability, Variable};
+pub mod check;
 pub mod ffi;
 pub mod instance;
 pub mod md;

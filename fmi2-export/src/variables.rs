@@ -273,3 +273,19 @@ impl Values {
         s.push_str(value);
     }
 }
+
+/// A number for log and error messages: plain for ordinary magnitudes, scientific for very
+/// large or small ones (Rust's `{}` would print 1e300 with 301 digits).
+#[derive(Clone, Copy, Debug)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-4..1e9).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}

@@ -76,13 +76,7 @@ impl BearingParams {
         self.coefficient * self.radius * self.load
     }
     pub fn validate(&self) -> Result<(), String> {
-        let chk = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} {unit} is invalid: allowed range [{lo}, {hi}] {unit}"))
-            }
-        };
+        let chk = fmi2_export::check::in_range;
         chk("bearing_friction_coefficient", self.coefficient, 0.0, 1.0, "")?;
         chk("bearing_radius", self.radius, 0.0, 1.0, "m")?;
         chk("bearing_load", self.load, 0.0, 1e5, "N")?;
@@ -141,13 +135,7 @@ impl FlywheelParams {
         self.inertia() / (self.gear_ratio * self.gear_ratio)
     }
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: f64, hi: f64, unit: &str| {
-            if v.is_finite() && v > 0.0 && v <= hi {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} {unit} is invalid: must be > 0 and <= {hi} {unit}"))
-            }
-        };
+        let pos = |name: &str, v: f64, hi: f64, unit: &str| fmi2_export::check::above(name, v, 0.0, hi, unit);
         pos("flywheel_mass", self.mass, 1000.0, "kg")?;
         pos("flywheel_radius", self.radius, 5.0, "m")?;
         pos("gear_ratio", self.gear_ratio, 100.0, "")?;

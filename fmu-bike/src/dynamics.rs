@@ -83,13 +83,7 @@ impl PlantParams {
         self.passive.validate()?;
         self.bearing.validate()?;
         self.flywheel.validate()?;
-        let fin = |name: &str, v: f64, lo: f64, hi: f64, unit: &str| {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} {unit} is invalid: allowed range [{lo}, {hi}] {unit}"))
-            }
-        };
+        let fin = fmi2_export::check::in_range;
         fin("gravity", self.gravity, 0.0, 100.0, "m/s2")?;
         fin("drive_cadence", self.drive_cadence, -100.0, 100.0, "rad/s")?;
         fin("initial_crank_angle", self.initial_crank_angle, -1e3, 1e3, "rad")?;
@@ -130,7 +124,7 @@ impl Inputs {
             ("load_torque", self.load_torque),
         ] {
             if !(v.is_finite() && v.abs() <= 1e4) {
-                return Err(format!("input {name} = {v} N.m is invalid: must be finite, |value| <= 10000 N.m"));
+                return Err(format!("input {name} = {} N.m is invalid: must be finite, |value| <= 10000 N.m", fmi2_export::Num(v)));
             }
         }
         Ok(())

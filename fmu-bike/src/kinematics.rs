@@ -75,21 +75,7 @@ impl Default for Geometry {
     }
 }
 
-fn check(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} {unit} is invalid: allowed range [{lo}, {hi}] {unit}"))
-    }
-}
-
-fn check_open(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String> {
-    if v.is_finite() && v > lo && v <= hi {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} {unit} is invalid: must be > {lo} and <= {hi} {unit}"))
-    }
-}
+use fmi2_export::check::{above as check_open, in_range as check};
 
 impl Geometry {
     /// Range checks and the reachability scan of the whole revolution.

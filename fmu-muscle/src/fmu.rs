@@ -318,14 +318,15 @@ impl MuscleFmu {
         if d < 0.0 {
             if !self.warned_negative {
                 self.warned_negative = true;
-                ctx.warning(format!("pulse_width = {d} us is negative: clamped to 0 us (warned once)"));
+                ctx.warning(format!("pulse_width = {} us is negative: clamped to 0 us (warned once)", fmi2_export::Num(d)));
             }
             Ok(0.0)
         } else if d > self.pulse_width_max {
             if !self.warned_above_max {
                 self.warned_above_max = true;
                 ctx.warning(format!(
-                    "pulse_width = {d} us exceeds pulse_width_max = {} us: clamped to the limit (warned once)",
+                    "pulse_width = {} us exceeds pulse_width_max = {} us: clamped to the limit (warned once)",
+                    fmi2_export::Num(d),
                     self.pulse_width_max
                 ));
             }
