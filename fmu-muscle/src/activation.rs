@@ -56,7 +56,16 @@ impl Default for ActivationParams {
 /// Push a message for `name = value` not satisfying `why` unless `ok`.
 pub(crate) fn check(errors: &mut Vec<String>, ok: bool, name: &str, value: f64, why: &str) {
     if !ok || !value.is_finite() {
-        errors.push(format!("{name} = {value} is invalid: must be {why}"));
+        errors.push(fmi2_export::check::invalid(name, value, "", &format!("must be {why}")));
+    }
+}
+
+/// `Ok` when no check failed, else every message joined with "; ".
+pub(crate) fn all_valid(errors: Vec<String>) -> Result<(), String> {
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors.join("; "))
     }
 }
 
@@ -85,11 +94,7 @@ impl ActivationParams {
     pub fn validate(&self) -> Result<(), String> {
         let mut e = Vec::new();
         self.check_into(&mut e);
-        if e.is_empty() {
-            Ok(())
-        } else {
-            Err(e.join("; "))
-        }
+        crate::activation::all_valid(e)
     }
 }
 

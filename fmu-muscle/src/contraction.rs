@@ -45,11 +45,7 @@ impl MuscleParams {
     pub fn validate(&self, prefix: &str) -> Result<(), String> {
         let mut e = Vec::new();
         self.check_into(prefix, &mut e);
-        if e.is_empty() {
-            Ok(())
-        } else {
-            Err(e.join("; "))
-        }
+        crate::activation::all_valid(e)
     }
 }
 

@@ -57,11 +57,7 @@ impl EnergyParams {
     pub fn validate(&self, prefix: &str) -> Result<(), String> {
         let mut e = Vec::new();
         self.check_into(prefix, &mut e);
-        if e.is_empty() {
-            Ok(())
-        } else {
-            Err(e.join("; "))
-        }
+        crate::activation::all_valid(e)
     }
 
     /// Activation-maintenance heat rate `h_AM = 1.28 %FT + 25` (W/kg), eq. 4.17.

@@ -28,11 +28,7 @@ impl FerrarinParams {
     pub fn validate(&self) -> Result<(), String> {
         let mut e = Vec::new();
         self.check_into(&mut e);
-        if e.is_empty() {
-            Ok(())
-        } else {
-            Err(e.join("; "))
-        }
+        crate::activation::all_valid(e)
     }
 }
 
