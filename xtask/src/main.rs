@@ -4,7 +4,9 @@
 //!   `fes_muscle.fmu`, `fes_controller.fmu`;
 //! - `md-draft`: print a modelDescription drafted from a model's Rust variable table;
 //! - `ref-results`: regenerate each FMU's reference result beside its modelDescription;
-//! - `test`: the whole test suite (what `.ci/run` and the README run).
+//! - `test`: the whole test suite (what `.ci/run` and the README run);
+//! - `run`: the main job: package the FMUs if needed, then `fescycle run` a scenario
+//!   (default: the chapter 4.5.2 flywheel cadence control).
 
 mod package;
 mod reference;
@@ -36,6 +38,16 @@ enum Command {
     },
     /// Regenerate modelDescriptions/<model>_ref.csv (each FMU's reference result).
     RefResults,
+    /// The main job: package the FMUs (incremental), then run a scenario with `fescycle`
+    /// (release build) and print where its results and figures are.
+    Run {
+        /// A shipped scenario (`fescycle list`) or a scenario file.
+        #[arg(default_value = "ch4.5.2")]
+        scenario: String,
+        /// Further arguments for `fescycle run` (e.g. --out DIR, --monolithic).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        rest: Vec<String>,
+    },
     /// Run every test: package the FMUs, set up the Python venv (FMPy) and libclang for the
     /// `fmi` crate, then `cargo test --workspace` and the FMPy tests.
     Test {
@@ -73,6 +85,7 @@ fn main() -> ExitCode {
         Command::MdDraft { model } => md_draft(&model).map(|xml| print!("{xml}")),
         Command::RefResults => reference::write_all(),
         Command::Test { no_python } => testsuite::run(!no_python),
+        Command::Run { scenario, rest } => run_scenario(&scenario, &rest),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -80,6 +93,25 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// `cargo xtask run`: package, then `fescycle run` in release mode with the packaged FMUs.
+fn run_scenario(scenario: &str, rest: &[String]) -> Result<(), String> {
+    let fmu_dir = target_dir().join("fmu");
+    package::package(&fmu_dir)?;
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = std::process::Command::new(cargo)
+        .current_dir(root())
+        .args(["run", "--release", "--quiet", "-p", "orchestrator", "--", "run", scenario])
+        .args(rest)
+        .env("FES_FMU_DIR", &fmu_dir)
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("fescycle run {scenario} failed"))
     }
 }
 
