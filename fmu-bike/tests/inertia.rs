@@ -8,7 +8,8 @@ use fmi2_export::{Instance, Status};
 use fmu_bike::fmu::{vr, BikeFmu};
 
 fn csv() -> Vec<(f64, f64)> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/crank_inertia_x0.70_y0.00.csv");
+    // A copy of shared/data/crank_inertia_x0.70_y0.00.csv, kept in the repository.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/crank_inertia_x0.70_y0.00.csv");
     let text = std::fs::read_to_string(path).expect("reference CSV");
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("angle"))

@@ -341,14 +341,19 @@ impl Mamdani {
             let k = rule.consequent as usize;
             clip[k] = clip[k].max(w[r]);
         }
-        let (mut num, mut den) = (0.0, 0.0);
-        for n in 0..UNIVERSE_POINTS {
-            let mut m = 0.0_f64;
-            for (k, &c) in clip[..self.output.n].iter().enumerate() {
-                if c > 0.0 {
-                    m = m.max(c.min(self.table[k * UNIVERSE_POINTS + n]));
+        // Aggregated membership at every universe point, set by set (a branch-free inner
+        // loop the compiler vectorises; the sums below run in point order as before).
+        let mut agg = [0.0_f64; UNIVERSE_POINTS];
+        for (k, &c) in clip[..self.output.n].iter().enumerate() {
+            if c > 0.0 {
+                let row = &self.table[k * UNIVERSE_POINTS..(k + 1) * UNIVERSE_POINTS];
+                for (a, &t) in agg.iter_mut().zip(row) {
+                    *a = a.max(c.min(t));
                 }
             }
+        }
+        let (mut num, mut den) = (0.0, 0.0);
+        for (n, &m) in agg.iter().enumerate() {
             num += m * Self::point(&self.output, n);
             den += m;
         }

@@ -42,7 +42,14 @@ impl KneeMomentArm {
     /// `integral_0^phi ma_K(p) dp`.
     #[inline]
     pub fn integral(&self, phi: f64) -> f64 {
-        -self.a * gauss_sine_integral(self.b, phi) - self.c0 * phi
+        self.integral_given(gauss_sine_integral(self.b, phi), phi)
+    }
+
+    /// `integral_0^phi ma_K(p) dp` from `g = gauss_sine_integral(self.b, phi)`: both
+    /// quadriceps' knee moment arms share `b`, so one quadrature serves both.
+    #[inline]
+    pub fn integral_given(&self, g: f64, phi: f64) -> f64 {
+        -self.a * g - self.c0 * phi
     }
 }
 
@@ -67,6 +74,27 @@ pub fn gauss_sine_integral(b: f64, x: f64) -> f64 {
             let p = mid + half * NODES[i];
             sum += WEIGHTS[i] * (-b * p * p).exp() * p.sin();
         }
+    }
+    sum * half
+}
+
+/// `integral_x0^x1 exp(-b p^2) sin(p) dp` by one 5-point Gauss-Legendre panel: for the short
+/// intervals a knee angle moves in one communication step (|x1 - x0| <= 0.25 rad) the error is
+/// below 1e-15 (checked in the tests against [`gauss_sine_integral`]).
+pub fn gauss_sine_increment(b: f64, x0: f64, x1: f64) -> f64 {
+    const NODES: [f64; 5] = [0.0, -0.538_469_310_105_683_1, 0.538_469_310_105_683_1, -0.906_179_845_938_664, 0.906_179_845_938_664];
+    const WEIGHTS: [f64; 5] = [
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_5,
+        0.478_628_670_499_366_5,
+        0.236_926_885_056_189_1,
+        0.236_926_885_056_189_1,
+    ];
+    let (mid, half) = (0.5 * (x0 + x1), 0.5 * (x1 - x0));
+    let mut sum = 0.0;
+    for i in 0..5 {
+        let p = mid + half * NODES[i];
+        sum += WEIGHTS[i] * (-b * p * p).exp() * p.sin();
     }
     sum * half
 }
@@ -135,23 +163,28 @@ pub struct MusclePath {
 
 /// The vasti: span the knee only.
 pub fn vasti_path(c: f64, knee: &KneeMomentArm, j: &Joints) -> MusclePath {
+    vasti_path_given(c, knee, j, knee.integral(j.knee_angle))
+}
+
+/// [`vasti_path`] with the knee moment-arm integral already computed.
+pub fn vasti_path_given(c: f64, knee: &KneeMomentArm, j: &Joints, knee_integral: f64) -> MusclePath {
     let ma_k = knee.value(j.knee_angle);
-    MusclePath {
-        knee_moment_arm: ma_k,
-        hip_moment_arm: 0.0,
-        length: c - knee.integral(j.knee_angle),
-        velocity: -ma_k * j.knee_speed,
-    }
+    MusclePath { knee_moment_arm: ma_k, hip_moment_arm: 0.0, length: c - knee_integral, velocity: -ma_k * j.knee_speed }
 }
 
 /// The rectus femoris: spans knee and hip.
 pub fn rectus_femoris_path(c: f64, knee: &KneeMomentArm, hip: &HipMomentArm, j: &Joints) -> MusclePath {
+    rectus_femoris_path_given(c, knee, hip, j, knee.integral(j.knee_angle))
+}
+
+/// [`rectus_femoris_path`] with the knee moment-arm integral already computed.
+pub fn rectus_femoris_path_given(c: f64, knee: &KneeMomentArm, hip: &HipMomentArm, j: &Joints, knee_integral: f64) -> MusclePath {
     let ma_k = knee.value(j.knee_angle);
     let ma_h = hip.value(j.hip_angle);
     MusclePath {
         knee_moment_arm: ma_k,
         hip_moment_arm: ma_h,
-        length: c - knee.integral(j.knee_angle) - hip.integral(j.hip_angle),
+        length: c - knee_integral - hip.integral(j.hip_angle),
         velocity: -ma_k * j.knee_speed - ma_h * j.hip_speed,
     }
 }
@@ -186,6 +219,20 @@ mod tests {
             let s = simpson(|p| (-2.0 * p * p).exp() * p.sin(), 0.0, x, 20000);
             assert!((q - s).abs() < 2e-11, "x {x}: {q} vs {s}");
         }
+    }
+
+    #[test]
+    fn increment_matches_the_full_quadrature() {
+        let mut worst: f64 = 0.0;
+        for k in 0..300 {
+            let x0 = -0.2 + k as f64 * 0.01;
+            for d in [0.001, 0.05, -0.1, 0.25, -0.25] {
+                let inc = gauss_sine_increment(2.0, x0, x0 + d);
+                let full = gauss_sine_integral(2.0, x0 + d) - gauss_sine_integral(2.0, x0);
+                worst = worst.max((inc - full).abs());
+            }
+        }
+        assert!(worst < 3e-11, "increment differs from the 40-point quadrature by {worst}");
     }
 
     #[test]

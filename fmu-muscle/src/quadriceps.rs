@@ -20,7 +20,9 @@ use crate::activation::{check, fatigue_lambda, fitness_rate, frequency_factor, A
 use crate::contraction::{force_length, force_velocity, MuscleParams};
 use crate::delay::DelayLine;
 use crate::energy::{metabolic_power, EnergyParams, MuscleWork};
-use crate::geometry::{rectus_femoris_path, vasti_path, HipMomentArm, Joints, KneeMomentArm, MusclePath};
+use crate::geometry::{
+    gauss_sine_increment, gauss_sine_integral, rectus_femoris_path_given, vasti_path_given, HipMomentArm, Joints, KneeMomentArm, MusclePath,
+};
 use serde::{Deserialize, Serialize};
 
 /// All parameters of the Riener quadriceps and its energy model.
@@ -154,6 +156,10 @@ pub struct Quadriceps {
     pub vs: MuscleState,
     pub rf_kin: MuscleKinematics,
     pub vs_kin: MuscleKinematics,
+    /// `gauss_sine_integral(b, knee_g_at)` of the knee moment arm, updated by increments
+    /// between postures (one 5-point panel instead of the 40-point quadrature per step).
+    knee_g: f64,
+    knee_g_at: f64,
 }
 
 impl Quadriceps {
@@ -180,6 +186,8 @@ impl Quadriceps {
             vs: MuscleState::default(),
             rf_kin: MuscleKinematics::default(),
             vs_kin: MuscleKinematics::default(),
+            knee_g: 0.0,
+            knee_g_at: 0.0,
             params,
         };
         q.set_joints(&Joints::default());
@@ -201,8 +209,20 @@ impl Quadriceps {
     /// force-length and force-velocity factors.
     pub fn set_joints(&mut self, j: &Joints) {
         let p = &self.params;
-        let rf = rectus_femoris_path(p.rf.c, &p.rf_knee, &p.rf_hip, j);
-        let vs = vasti_path(p.vs.c, &p.vs_knee, j);
+        // One quadrature for both knee moment-arm integrals when they share b (they do), as an
+        // increment from the last posture when the knee moved less than 0.25 rad (always, at
+        // communication steps of milliseconds), else from 0.
+        let phi = j.knee_angle;
+        let g_vs = if (phi - self.knee_g_at).abs() <= 0.25 {
+            self.knee_g + gauss_sine_increment(p.vs_knee.b, self.knee_g_at, phi)
+        } else {
+            gauss_sine_integral(p.vs_knee.b, phi)
+        };
+        self.knee_g = g_vs;
+        self.knee_g_at = phi;
+        let g_rf = if p.rf_knee.b == p.vs_knee.b { g_vs } else { gauss_sine_integral(p.rf_knee.b, j.knee_angle) };
+        let rf = rectus_femoris_path_given(p.rf.c, &p.rf_knee, &p.rf_hip, j, p.rf_knee.integral_given(g_rf, j.knee_angle));
+        let vs = vasti_path_given(p.vs.c, &p.vs_knee, j, p.vs_knee.integral_given(g_vs, j.knee_angle));
         self.rf_kin = MuscleKinematics {
             path: rf,
             f_fl: force_length(rf.length, p.rf.l_opt, p.rf.epsilon),

@@ -515,9 +515,10 @@ pub fn compare(table: &Table, series: &Series, reference: &[(f64, f64)]) -> Comp
     }
 }
 
-/// The shared reference data file of the thesis's (0.70, 0.00) column (Table B.3).
+/// The thesis's (0.70, 0.00) column (Table B.3): the repository's copy of
+/// `shared/data/crank_inertia_x0.70_y0.00.csv` (in `fmu-bike/tests/data/`).
 pub fn default_reference() -> PathBuf {
-    crate::paths::workspace_root().join("..").join("shared").join("data").join("crank_inertia_x0.70_y0.00.csv")
+    crate::paths::workspace_root().join("fmu-bike").join("tests").join("data").join("crank_inertia_x0.70_y0.00.csv")
 }
 
 // ----- command line -----
@@ -550,7 +551,7 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub fmu_dir: Option<PathBuf>,
     /// Reference table to compare the (0.70, 0.00) column with [default:
-    /// <workspace>/../shared/data/crank_inertia_x0.70_y0.00.csv, when it exists].
+    /// <workspace>/fmu-bike/tests/data/crank_inertia_x0.70_y0.00.csv, the thesis's Table B.3 column].
     #[arg(long, value_name = "FILE")]
     pub reference: Option<PathBuf>,
 }

@@ -186,8 +186,8 @@ pub struct Scenario {
 
 // ----- raw TOML shape -----
 
-/// A table whose entries keep their order in the file.
-struct Ordered<K, V>(Vec<(K, V)>);
+/// A table whose entries keep their order in the file (also used by experiment files).
+pub(crate) struct Ordered<K, V>(pub(crate) Vec<(K, V)>);
 
 impl<'de, K: Deserialize<'de>, V: Deserialize<'de>> Deserialize<'de> for Ordered<K, V> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {

@@ -171,3 +171,31 @@ fn unknown_key_in_an_experiment_file_names_line_and_key() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("typo.toml:4: key `sweep.parallel`: unknown key"), "{e}");
 }
+
+/// A sweep over the gear ratio also draws every metric against the referred flywheel
+/// inertia I_f / R^2 (the x axis of the thesis's chapter 5 figures), with the flywheel mass
+/// and radius of the experiment (here 4 kg, 0.25 m: 0.125 / R^2).
+#[test]
+fn gear_ratio_sweeps_draw_metrics_against_referred_inertia() {
+    common::fmu_dir();
+    let d = tempfile::tempdir().unwrap();
+    let exp = d.path().join("ratios.toml");
+    std::fs::write(
+        &exp,
+        "base = \"example\"\nstop_time = 2.0\nmetrics_from_time = 0.5\n[parameters.bike]\nflywheel_mass = 4.0\nflywheel_radius = 0.25\n\
+         [sweep.parameters]\n\"bike.gear_ratio\" = { values = [0.5, 1.0] }\n",
+    )
+    .unwrap();
+    let out = d.path().join("out");
+    let st = fescycle().args(["sweep", exp.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).status().unwrap();
+    assert!(st.success());
+    let svg = std::fs::read_to_string(out.join("figures").join("mean_cadence_rpm_vs_referred_inertia.svg")).unwrap();
+    assert!(svg.contains("referred flywheel inertia"), "axis label missing");
+    // Not drawn when the gear ratio is not swept.
+    let exp2 = d.path().join("push.toml");
+    std::fs::write(&exp2, "base = \"example\"\nstop_time = 1.0\nmetrics_from_time = 0.5\n[sweep.parameters]\n\"controller.push_end\" = { values = [140, 150], unit = \"deg\" }\n").unwrap();
+    let out2 = d.path().join("out2");
+    assert!(fescycle().args(["sweep", exp2.to_str().unwrap(), "--out", out2.to_str().unwrap(), "--quiet"]).status().unwrap().success());
+    assert!(!out2.join("figures").join("mean_cadence_rpm_vs_referred_inertia.svg").exists());
+    assert!(out2.join("figures").join("mean_cadence_rpm.svg").exists());
+}

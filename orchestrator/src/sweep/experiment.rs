@@ -42,11 +42,9 @@
 
 use crate::error::{Error, Location, Result};
 use crate::master::{BuildOptions, System};
-use crate::scenario::{parse_quantity, ParamValue, ParameterDecl, Scenario, VarRef};
+use crate::scenario::{parse_quantity, Ordered, ParamValue, ParameterDecl, Scenario, VarRef};
 use fes_optim::{Algorithm as OptAlgorithm, Config as OptConfig, GaConfig, Nsga2Config, Selection, Variable};
-use serde::de::{Deserializer, MapAccess, Visitor};
 use serde::Deserialize;
-use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
@@ -55,28 +53,6 @@ type S<T> = Spanned<T>;
 /// `[parameters.<instance>]`: variable name -> value.
 type ParameterTable = Ordered<S<String>, S<toml::Value>>;
 
-/// A table whose entries keep their order in the file.
-struct Ordered<K, V>(Vec<(K, V)>);
-
-impl<'de, K: Deserialize<'de>, V: Deserialize<'de>> Deserialize<'de> for Ordered<K, V> {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct Vis<K, V>(PhantomData<(K, V)>);
-        impl<'de, K: Deserialize<'de>, V: Deserialize<'de>> Visitor<'de> for Vis<K, V> {
-            type Value = Ordered<K, V>;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a table")
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> std::result::Result<Self::Value, A::Error> {
-                let mut v = Vec::new();
-                while let Some(e) = m.next_entry()? {
-                    v.push(e);
-                }
-                Ok(Ordered(v))
-            }
-        }
-        d.deserialize_map(Vis(PhantomData))
-    }
-}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -27,6 +27,7 @@ pub mod experiment;
 use crate::error::{Error, Result};
 use crate::master::BuildOptions;
 use crate::paths;
+use crate::scenario::ParamValue;
 use eval::{Evaluator, Outcome, Worker};
 use experiment::{number_cell, Experiment, Kind, Point, SweepSpec};
 use rayon::prelude::*;
@@ -343,7 +344,13 @@ pub fn run_sweep(exp: &Experiment, opts: &SweepOptions, stop: Option<&AtomicBool
     bar.finish_and_clear();
     write_result?;
     interrupted |= stop.is_some_and(|s| s.load(Ordering::Relaxed));
-    let figures = if interrupted { Vec::new() } else { draw_figures(spec, &table, &opts.out.join("figures"), &header)? };
+    let figures = if interrupted {
+        Vec::new()
+    } else {
+        let mut f = draw_figures(spec, &table, &opts.out.join("figures"), &header)?;
+        f.extend(draw_referred_inertia_figures(exp, spec, &table, &opts.out.join("figures"), &header)?);
+        f
+    };
     Ok(SweepSummary {
         table,
         total: points.len(),
@@ -358,6 +365,67 @@ pub fn run_sweep(exp: &Experiment, opts: &SweepOptions, stop: Option<&AtomicBool
 }
 
 /// Each metric against the first swept parameter, one line per combination of the others.
+/// A Real parameter of the experiment's base scenario (fixed overrides applied), in the
+/// variable's own unit (values written with another unit are not used here).
+fn base_real(exp: &Experiment, instance: &str, variable: &str) -> Option<f64> {
+    exp.base.parameters.iter().rev().find(|p| p.target.instance == instance && p.target.variable == variable).and_then(|p| {
+        match &p.value {
+            ParamValue::Real(v, None) => Some(*v),
+            ParamValue::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    })
+}
+
+/// When a sweep varies the bike's gear ratio, every metric is also drawn against the
+/// flywheel's inertia referred to the crank, I_f / R^2 with I_f = m r^2 / 2 (thesis eqs. 5.5
+/// and 5.11), the x axis of the thesis's chapter 5 figures. The flywheel mass and radius come
+/// from the point when they are swept, else from the experiment's base scenario, else the
+/// bike's defaults (5 kg, 0.2 m).
+fn draw_referred_inertia_figures(
+    exp: &Experiment,
+    spec: &SweepSpec,
+    table: &Path,
+    dir: &Path,
+    header: &[String],
+) -> Result<Vec<PathBuf>> {
+    let col = |v: &str| spec.parameters.iter().position(|p| p.instance == "bike" && p.variable == v && p.unit.is_none());
+    let Some(ratio) = col("gear_ratio") else { return Ok(Vec::new()) };
+    let (mass, radius) = (col("flywheel_mass"), col("flywheel_radius"));
+    let m0 = base_real(exp, "bike", "flywheel_mass").unwrap_or(5.0);
+    let r0 = base_real(exp, "bike", "flywheel_radius").unwrap_or(0.2);
+    let mut rdr = csv::Reader::from_path(table)
+        .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
+    let rows: Vec<csv::StringRecord> = rdr.records().filter_map(|r| r.ok()).collect();
+    let np = spec.parameters.len();
+    let cell = |r: &csv::StringRecord, k: Option<usize>, default: f64| {
+        k.map_or(Some(default), |k| r.get(1 + k).and_then(|s| s.parse::<f64>().ok()))
+    };
+    let mut out = Vec::new();
+    for (mi, name) in header.iter().enumerate().skip(np + 4) {
+        let mut pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.get(1 + np) == Some("completed"))
+            .filter_map(|r| {
+                let (rr, m, rad) = (cell(r, Some(ratio), 0.0)?, cell(r, mass, m0)?, cell(r, radius, r0)?);
+                let y = r.get(mi).and_then(|s| s.parse::<f64>().ok()).filter(|y| y.is_finite())?;
+                (rr > 0.0).then(|| (0.5 * m * rad * rad / (rr * rr), y))
+            })
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let file = format!("{}_vs_referred_inertia", name.replace(['/', ' ', '[', ']'], "_"));
+        for ext in ["svg", "png"] {
+            let p = dir.join(format!("{file}.{ext}"));
+            crate::plots::scatter_chart(&p, name, "referred flywheel inertia I_f / R^2 (kg m^2)", name, &[(name.as_str(), pts.as_slice())])?;
+            out.push(p);
+        }
+    }
+    Ok(out)
+}
+
 fn draw_figures(spec: &SweepSpec, table: &Path, dir: &Path, header: &[String]) -> Result<Vec<PathBuf>> {
     let mut rdr = csv::Reader::from_path(table)
         .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
