@@ -315,30 +315,14 @@ pub fn parameter_file(fit: &Fit, source: &Path) -> String {
 mod tests {
     use super::*;
 
-    /// Table 2.5.
-    const TABLE_2_5: [f64; 9] =
-        [0.01435, -0.02739, -0.0004771, 0.0004631, 2.976e-6, 1.176e-6, -3.052e-6, -2.456e-8, 1.291e-8];
-
-    /// Deterministic standard-normal noise (SplitMix64 + Box-Muller), so the test needs no RNG crate.
-    fn noise(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        let mut next = || {
-            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = s;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
-        (0..n)
-            .map(|_| {
-                let (u1, u2) = (next().max(1e-300), next());
-                (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-            })
-            .collect()
+    #[test]
+    fn table_2_5_is_the_muscle_fmus_default() {
+        let d = fmu_muscle::force_drop::ForceDropCoefficients::default();
+        assert_eq!(TABLE_2_5, [d.p00, d.p10, d.p01, d.p20, d.p11, d.p02, d.p30, d.p21, d.p12]);
     }
 
     fn synthetic(sigma: f64, seed: u64) -> Vec<Point> {
-        let e = noise(375, seed);
+        let e = normal_noise(375, seed);
         let mut pts = Vec::new();
         let mut k = 0;
         for y in [200.0, 250.0, 300.0, 350.0, 400.0] {
