@@ -53,17 +53,19 @@ impl KneeMomentArm {
     }
 }
 
+/// 5-point Gauss-Legendre nodes and weights on [-1, 1].
+const NODES: [f64; 5] = [0.0, -0.538_469_310_105_683_1, 0.538_469_310_105_683_1, -0.906_179_845_938_664, 0.906_179_845_938_664];
+const WEIGHTS: [f64; 5] = [
+    0.568_888_888_888_888_9,
+    0.478_628_670_499_366_5,
+    0.478_628_670_499_366_5,
+    0.236_926_885_056_189_1,
+    0.236_926_885_056_189_1,
+];
+
 /// `integral_0^x exp(-b p^2) sin(p) dp` by composite 5-point Gauss-Legendre quadrature on 8
 /// panels (smooth integrand: error below 2e-11, i.e. 1.4e-12 m of length, for |x| <= 3 rad, checked in the tests).
 pub fn gauss_sine_integral(b: f64, x: f64) -> f64 {
-    const NODES: [f64; 5] = [0.0, -0.538_469_310_105_683_1, 0.538_469_310_105_683_1, -0.906_179_845_938_664, 0.906_179_845_938_664];
-    const WEIGHTS: [f64; 5] = [
-        0.568_888_888_888_888_9,
-        0.478_628_670_499_366_5,
-        0.478_628_670_499_366_5,
-        0.236_926_885_056_189_1,
-        0.236_926_885_056_189_1,
-    ];
     const PANELS: usize = 8;
     let w = x / PANELS as f64;
     let half = 0.5 * w;
@@ -82,14 +84,6 @@ pub fn gauss_sine_integral(b: f64, x: f64) -> f64 {
 /// intervals a knee angle moves in one communication step (|x1 - x0| <= 0.25 rad) the error is
 /// below 1e-15 (checked in the tests against [`gauss_sine_integral`]).
 pub fn gauss_sine_increment(b: f64, x0: f64, x1: f64) -> f64 {
-    const NODES: [f64; 5] = [0.0, -0.538_469_310_105_683_1, 0.538_469_310_105_683_1, -0.906_179_845_938_664, 0.906_179_845_938_664];
-    const WEIGHTS: [f64; 5] = [
-        0.568_888_888_888_888_9,
-        0.478_628_670_499_366_5,
-        0.478_628_670_499_366_5,
-        0.236_926_885_056_189_1,
-        0.236_926_885_056_189_1,
-    ];
     let (mid, half) = (0.5 * (x0 + x1), 0.5 * (x1 - x0));
     let mut sum = 0.0;
     for i in 0..5 {

@@ -18,6 +18,15 @@ pub struct Location {
     pub key: String,
 }
 
+impl Location {
+    /// The location of byte `offset` of `text` (the contents of `file`): its 1-based line.
+    pub fn at_offset(file: &std::path::Path, text: &str, offset: usize, key: impl Into<String>) -> Location {
+        let o = offset.min(text.len());
+        let line = text[..o].bytes().filter(|&b| b == b'\n').count() + 1;
+        Location { file: file.to_path_buf(), line, key: key.into() }
+    }
+}
+
 impl fmt::Display for Location {
     /// `file:line: key `k`: ` (a prefix for a message); empty when nothing is known.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

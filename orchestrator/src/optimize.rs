@@ -25,7 +25,6 @@
 
 use crate::error::{Error, Result};
 use crate::master::BuildOptions;
-use crate::paths;
 use crate::sweep::eval::{Evaluator, Outcome, Worker};
 use crate::sweep::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Setting};
 use fes_optim::{Checkpoint, GenerationReport, Run};
@@ -40,15 +39,8 @@ use std::time::Instant;
 /// Command-line arguments of `fescycle optimize`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// An experiment file with an [optimize] table, or the name of a shipped experiment
-    /// (orchestrator/experiments).
-    pub experiment: String,
-    /// Output directory [default: results/<experiment file stem>].
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Parallel workers, each with its own FMU instances [default: the number of cores].
-    #[arg(long, short, value_name = "N")]
-    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub common: crate::sweep::ExperimentArgs,
     /// Continue from <out>/checkpoint.bin (same results as an uninterrupted run).
     #[arg(long)]
     pub resume: bool,
@@ -56,21 +48,9 @@ pub struct Args {
     /// [default: the experiment's]; with --resume, extends a finished run.
     #[arg(long, value_name = "N")]
     pub generations: Option<usize>,
-    /// Directory holding the .fmu files [default: $FES_FMU_DIR, else <workspace>/target/fmu].
-    #[arg(long, value_name = "DIR")]
-    pub fmu_dir: Option<PathBuf>,
-    /// Link the model crates directly instead of loading the FMUs.
-    #[arg(long)]
-    pub monolithic: bool,
-    /// Check the experiment (variables, ranges, units, objectives, settings) without running.
-    #[arg(long)]
-    pub dry_run: bool,
     /// Stop after this many generations of this invocation (the checkpoint allows resuming).
     #[arg(long, value_name = "N", hide = true)]
     pub stop_after: Option<usize>,
-    /// No progress bar and no messages.
-    #[arg(long, short)]
-    pub quiet: bool,
 }
 
 /// Options of [`optimize`].
@@ -100,25 +80,23 @@ pub struct OptimizeSummary {
 
 /// Entry point of `fescycle optimize`.
 pub fn main(args: Args) -> Result<()> {
-    let path = experiment::find_experiment(&args.experiment)?;
-    let exp = Experiment::from_file(&path)?;
+    let (path, exp, build) = args.common.load()?;
     let Kind::Optimize(spec) = &exp.kind else {
         return Err(Error::Data {
             message: format!("{}: this experiment has a [sweep] table: run it with `fescycle sweep`", path.display()),
         });
     };
-    let build = BuildOptions { fmu_dir: paths::fmu_dir(args.fmu_dir.as_deref()), monolithic: args.monolithic, metrics: true };
-    if args.dry_run {
+    if args.common.dry_run {
         return dry_run(&exp, spec, &build, args.generations);
     }
     let opts = OptimizeOptions {
-        out: args.out.unwrap_or_else(|| crate::sweep::default_out_dir(&path)),
-        jobs: args.jobs,
+        out: args.common.out_dir(&path),
+        jobs: args.common.jobs,
         build,
         resume: args.resume,
         generations: args.generations,
         stop_after: args.stop_after,
-        quiet: args.quiet,
+        quiet: args.common.quiet,
     };
     let stop = crate::sweep::stop_flag();
     let s = optimize(&exp, &opts, Some(&stop))?;

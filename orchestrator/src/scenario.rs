@@ -282,12 +282,8 @@ struct Source<'a> {
 }
 
 impl Source<'_> {
-    fn line_of(&self, offset: usize) -> usize {
-        let o = offset.min(self.text.len());
-        self.text[..o].bytes().filter(|&b| b == b'\n').count() + 1
-    }
     fn at(&self, span: std::ops::Range<usize>, key: impl Into<String>) -> Location {
-        Location { file: self.file.to_path_buf(), line: self.line_of(span.start), key: key.into() }
+        Location::at_offset(self.file, self.text, span.start, key)
     }
     fn at_s<T>(&self, s: &Spanned<T>, key: impl Into<String>) -> Location {
         self.at(s.span(), key)
@@ -333,7 +329,7 @@ impl Source<'_> {
     /// field), else the key written before `=` on the error's line; prefixed by its table.
     fn key_of_error(&self, e: &toml::de::Error) -> (usize, String) {
         let span = e.span().unwrap_or(0..0);
-        let line_no = self.line_of(span.start);
+        let line_no = Location::at_offset(self.file, self.text, span.start, "").line;
         let line = self.text.lines().nth(line_no.saturating_sub(1)).unwrap_or("");
         let msg = e.message();
         let backticked = msg.split('`').nth(1).map(str::to_string);

@@ -140,12 +140,8 @@ struct Source<'a> {
 }
 
 impl Source<'_> {
-    fn line_of(&self, offset: usize) -> usize {
-        let o = offset.min(self.text.len());
-        self.text[..o].bytes().filter(|&b| b == b'\n').count() + 1
-    }
     fn at<T>(&self, s: &Spanned<T>, key: impl Into<String>) -> Location {
-        Location { file: self.file.to_path_buf(), line: self.line_of(s.span().start), key: key.into() }
+        Location::at_offset(self.file, self.text, s.span().start, key)
     }
     fn err<T>(&self, s: &Spanned<T>, key: impl Into<String>, message: impl std::fmt::Display) -> Error {
         data_error(&self.at(s, key), message)
@@ -186,7 +182,7 @@ impl Source<'_> {
     /// the field named in an unknown / missing field message.
     fn key_of_error(&self, e: &toml::de::Error) -> (usize, String) {
         let span = e.span().unwrap_or(0..0);
-        let line_no = self.line_of(span.start);
+        let line_no = Location::at_offset(self.file, self.text, span.start, "").line;
         let line = self.text.lines().nth(line_no.saturating_sub(1)).unwrap_or("");
         let msg = e.message();
         let field = msg.split('`').nth(1).map(str::to_string).unwrap_or_default();

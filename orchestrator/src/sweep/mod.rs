@@ -38,14 +38,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Command-line arguments of `fescycle sweep`.
+/// The command-line arguments `fescycle sweep` and `fescycle optimize` share.
 #[derive(clap::Args, Debug)]
-pub struct Args {
-    /// An experiment file with a [sweep] table, or the name of a shipped experiment
-    /// (orchestrator/experiments).
+pub struct ExperimentArgs {
+    /// An experiment file, or the name of a shipped experiment (orchestrator/experiments).
     pub experiment: String,
-    /// Output directory [default: results/<experiment file stem>]. Rerunning into the same
-    /// directory resumes: points already in <out>/sweep.csv are skipped.
+    /// Output directory [default: results/<experiment file stem>]. A sweep rerun into the
+    /// same directory resumes: points already in <out>/sweep.csv are skipped.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Parallel workers, each with its own FMU instances [default: the number of cores].
@@ -57,15 +56,38 @@ pub struct Args {
     /// Link the model crates directly instead of loading the FMUs.
     #[arg(long)]
     pub monolithic: bool,
-    /// Also write every point's results.csv and summary.json to <out>/runs/<point>/.
-    #[arg(long)]
-    pub keep_runs: bool,
-    /// Expand and check the sweep (parameters, units, models) without running any point.
+    /// Expand and check the experiment (parameters, variables, ranges, units, objectives)
+    /// against the models without running it.
     #[arg(long)]
     pub dry_run: bool,
     /// No progress bar and no messages.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+impl ExperimentArgs {
+    /// The experiment file, the parsed experiment and the build options.
+    pub fn load(&self) -> Result<(PathBuf, Experiment, BuildOptions)> {
+        let path = experiment::find_experiment(&self.experiment)?;
+        let exp = Experiment::from_file(&path)?;
+        let build = BuildOptions { fmu_dir: paths::fmu_dir(self.fmu_dir.as_deref()), monolithic: self.monolithic, metrics: true };
+        Ok((path, exp, build))
+    }
+
+    /// `--out`, else `results/<experiment file stem>`.
+    pub fn out_dir(&self, path: &Path) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| default_out_dir(path))
+    }
+}
+
+/// Command-line arguments of `fescycle sweep`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub common: ExperimentArgs,
+    /// Also write every point's results.csv and summary.json to <out>/runs/<point>/.
+    #[arg(long)]
+    pub keep_runs: bool,
 }
 
 /// The default output directory of an experiment: `results/<file stem>`.
@@ -97,23 +119,21 @@ pub(crate) fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
 
 /// Entry point of `fescycle sweep`.
 pub fn main(args: Args) -> Result<()> {
-    let path = experiment::find_experiment(&args.experiment)?;
-    let exp = Experiment::from_file(&path)?;
+    let (path, exp, build) = args.common.load()?;
     let Kind::Sweep(spec) = &exp.kind else {
         return Err(Error::Data {
             message: format!("{}: this experiment has an [optimize] table: run it with `fescycle optimize`", path.display()),
         });
     };
-    let build = BuildOptions { fmu_dir: paths::fmu_dir(args.fmu_dir.as_deref()), monolithic: args.monolithic, metrics: true };
     let points = spec.points();
-    if args.dry_run {
+    if args.common.dry_run {
         return dry_run(&exp, spec, &points, &build);
     }
-    let out = args.out.clone().unwrap_or_else(|| default_out_dir(&path));
-    let opts = SweepOptions { out, jobs: args.jobs, build, keep_runs: args.keep_runs, quiet: args.quiet };
+    let c = &args.common;
+    let opts = SweepOptions { out: c.out_dir(&path), jobs: c.jobs, build, keep_runs: args.keep_runs, quiet: c.quiet };
     let stop = stop_flag();
     let summary = run_sweep(&exp, &opts, Some(&stop))?;
-    if !args.quiet {
+    if !c.quiet {
         eprintln!(
             "{} points: {} run now ({} completed, {} failed), {} already in the table; {:.1} s wall, {:.2} points/s (system build {:.1} ms per point)",
             summary.total,
