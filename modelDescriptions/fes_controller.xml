@@ -176,105 +176,108 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 41 -->
+    <ScalarVariable name="clutch_rule_table" valueReference="40" causality="parameter" variability="fixed" description="Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set): 0 Off as printed, 1 decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)">
+      <Integer start="1" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 42 -->
     <ScalarVariable name="crank_angle" valueReference="200" causality="input" variability="continuous" description="Crank angle (any value; wrapped internally). Right leg's own angle; left = +180 deg">
       <Real start="1.9198621771937625" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 42 -->
+    <!-- 43 -->
     <ScalarVariable name="crank_speed" valueReference="201" causality="input" variability="continuous" description="Crank speed">
       <Real start="0" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 43 -->
+    <!-- 44 -->
     <ScalarVariable name="flywheel_speed" valueReference="202" causality="input" variability="continuous" description="Flywheel speed (its own, not referred); multiplied by favsf before comparison">
       <Real start="0" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 44 -->
+    <!-- 45 -->
     <ScalarVariable name="right_knee_angle" valueReference="203" causality="input" variability="continuous" description="Right knee flexion angle">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 46 -->
     <ScalarVariable name="left_knee_angle" valueReference="204" causality="input" variability="continuous" description="Left knee flexion angle">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 47 -->
     <ScalarVariable name="right_knee_speed" valueReference="205" causality="input" variability="continuous" description="Right knee flexion speed">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 48 -->
     <ScalarVariable name="left_knee_speed" valueReference="206" causality="input" variability="continuous" description="Left knee flexion speed">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 49 -->
     <ScalarVariable name="right_knee_reference" valueReference="207" causality="input" variability="continuous" description="Right knee reference angle (reference_mode 1)">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 50 -->
     <ScalarVariable name="left_knee_reference" valueReference="208" causality="input" variability="continuous" description="Left knee reference angle (reference_mode 1)">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 51 -->
     <ScalarVariable name="cadence_reference_signal" valueReference="209" causality="input" variability="continuous" description="Cadence reference used when cadence_reference_from_input">
       <Real start="3.665191429188092" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 52 -->
     <ScalarVariable name="right_pulse_width" valueReference="300" causality="output" variability="continuous" description="Right quadriceps pulse width, saturated to [0, pulse_width_max]">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 53 -->
     <ScalarVariable name="left_pulse_width" valueReference="301" causality="output" variability="continuous" description="Left quadriceps pulse width, saturated to [0, pulse_width_max]">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 54 -->
     <ScalarVariable name="clutch_command" valueReference="302" causality="output" variability="discrete" description="Clutch engage command (after threshold, activation time, hysteresis, dwell)">
       <Boolean/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 55 -->
     <ScalarVariable name="right_phase" valueReference="303" causality="output" variability="discrete" description="Right leg phase: 0 rest, 1 push, 2 resist">
       <Integer/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 56 -->
     <ScalarVariable name="left_phase" valueReference="304" causality="output" variability="discrete" description="Left leg phase: 0 rest, 1 push, 2 resist">
       <Integer/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 57 -->
     <ScalarVariable name="clutch_decision" valueReference="305" causality="output" variability="continuous" description="Clutch logic decision value before the threshold (0..1; Boolean logic 0 or 1)">
       <Real/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 58 -->
     <ScalarVariable name="cadence_error" valueReference="306" causality="output" variability="continuous" description="Cadence reference - crank speed (positive = too slow)">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 59 -->
     <ScalarVariable name="right_tracking_error" valueReference="307" causality="output" variability="continuous" description="Right knee angle - reference (positive = more flexed than the reference)">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 60 -->
     <ScalarVariable name="left_tracking_error" valueReference="308" causality="output" variability="continuous" description="Left knee angle - reference (positive = more flexed than the reference)">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 61 -->
     <ScalarVariable name="flywheel_speed_scaled" valueReference="309" causality="output" variability="continuous" description="favsf * flywheel_speed, as the clutch logic compares it">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 62 -->
     <ScalarVariable name="clutch_active" valueReference="310" causality="output" variability="discrete" description="The clutch logic is past clutch_activation_time">
       <Boolean/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 63 -->
     <ScalarVariable name="controller_ticks" valueReference="311" causality="output" variability="discrete" description="Controller ticks run since the start (tick 0 at the start time)">
       <Integer/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 64 -->
     <ScalarVariable name="right_unsaturated_pulse_width" valueReference="312" causality="output" variability="continuous" description="Right law output before saturation (0 at rest)">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 65 -->
     <ScalarVariable name="left_unsaturated_pulse_width" valueReference="313" causality="output" variability="continuous" description="Left law output before saturation (0 at rest)">
       <Real unit="us"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="51"/>
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
@@ -288,22 +291,23 @@
       <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
+      <Unknown index="65"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="51"/>
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 42 50"/>
-      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 44 48"/>
-      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 45 49"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 43"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40"/>
-      <Unknown index="63"/>
+      <Unknown index="57"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 43 51"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 45 49"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 46 50"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 44"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
       <Unknown index="64"/>
+      <Unknown index="65"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -235,122 +235,128 @@
       <Real start="0.001" unit="s" min="0.00001" max="0.01"/>
     </ScalarVariable>
     <!-- 53 -->
+    <ScalarVariable name="stimulus_count_mode" valueReference="52" causality="parameter" variability="fixed" description="What one stimulus (X of eq. 2.6) is: 0 a burst of consecutive steps with a pulse, 1 a stimulation phase (input stimulation_phase != 0) with a pulse">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 54 -->
     <ScalarVariable name="pulse_width" valueReference="200" causality="input" variability="continuous" description="Stimulation pulse width (clamped to [0, pulse_width_max])">
       <Real start="0" unit="us"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 55 -->
     <ScalarVariable name="knee_angle" valueReference="201" causality="input" variability="continuous" description="Knee angle, flexion positive, 0 = straight leg">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 56 -->
     <ScalarVariable name="hip_angle" valueReference="202" causality="input" variability="continuous" description="Hip angle, flexion positive">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 57 -->
     <ScalarVariable name="knee_speed" valueReference="203" causality="input" variability="continuous" description="Knee flexion speed">
       <Real start="0" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 58 -->
     <ScalarVariable name="hip_speed" valueReference="204" causality="input" variability="continuous" description="Hip flexion speed">
       <Real start="0" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 59 -->
+    <ScalarVariable name="stimulation_phase" valueReference="205" causality="input" variability="discrete" description="The controller's stimulation phase of this leg (0 none; fes_controller right_phase / left_phase), for stimulus_count_mode = 1">
+      <Integer start="0" min="-1000" max="1000"/>
+    </ScalarVariable>
+    <!-- 60 -->
     <ScalarVariable name="knee_extension_torque" valueReference="300" causality="output" variability="continuous" description="Active knee torque, positive extends the knee">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 61 -->
     <ScalarVariable name="hip_flexion_torque" valueReference="301" causality="output" variability="continuous" description="Rectus femoris hip torque, positive flexes the hip (0 for ferrarin)">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 62 -->
     <ScalarVariable name="applied_pulse_width" valueReference="302" causality="output" variability="continuous" description="Pulse width after saturation to [0, pulse_width_max]">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 63 -->
     <ScalarVariable name="rf_activation" valueReference="303" causality="output" variability="continuous" description="Rectus femoris activation a_fat = a_cal * fitness (eq. 4.6)">
       <Real/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 64 -->
     <ScalarVariable name="vs_activation" valueReference="304" causality="output" variability="continuous" description="Vasti activation a_fat = a_cal * fitness (eq. 4.6)">
       <Real/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 65 -->
     <ScalarVariable name="rf_fitness" valueReference="305" causality="output" variability="continuous" description="Rectus femoris fitness (eq. 4.4)">
       <Real/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 66 -->
     <ScalarVariable name="vs_fitness" valueReference="306" causality="output" variability="continuous" description="Vasti fitness (eq. 4.4)">
       <Real/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 67 -->
     <ScalarVariable name="rf_force" valueReference="307" causality="output" variability="continuous" description="Rectus femoris force F_max a_fat f_fl f_fv">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 68 -->
     <ScalarVariable name="vs_force" valueReference="308" causality="output" variability="continuous" description="Vasti force F_max a_fat f_fl f_fv">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 69 -->
     <ScalarVariable name="rf_length" valueReference="309" causality="output" variability="continuous" description="Rectus femoris length (eq. 4.8, lengthens with knee flexion, shortens with hip flexion)">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 70 -->
     <ScalarVariable name="vs_length" valueReference="310" causality="output" variability="continuous" description="Vasti length (eq. 4.8, lengthens with knee flexion)">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 71 -->
     <ScalarVariable name="metabolic_power" valueReference="311" causality="output" variability="continuous" description="Umberger metabolic power of RF + VS (ch. 4.3, &gt;= 1 W/kg per muscle; 0 for ferrarin)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 72 -->
     <ScalarVariable name="metabolic_energy" valueReference="312" causality="output" variability="continuous" description="Integrated metabolic energy of RF + VS">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 73 -->
     <ScalarVariable name="stimulus_count" valueReference="313" causality="output" variability="discrete" description="Number of stimuli (bursts of consecutive steps with pulse width &gt; 0), X of eq. 2.6">
       <Integer/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 74 -->
     <ScalarVariable name="mean_burst_pulse_width" valueReference="314" causality="output" variability="continuous" description="Mean over bursts of each burst's mean pulse width, Y of eq. 2.6">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 75 -->
     <ScalarVariable name="force_drop" valueReference="315" causality="output" variability="continuous" description="Force-drop indicator F(X, Y) of eq. 2.6: normalised change of peak force (negative = drop); 0 before the first stimulus">
       <Real/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 76 -->
     <ScalarVariable name="force_drop_in_range" valueReference="316" causality="output" variability="discrete" description="True when X in [1, 75] and Y in [200, 400] us (the fitted range of eq. 2.6)">
       <Boolean/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 77 -->
     <ScalarVariable name="rf_velocity" valueReference="317" causality="output" variability="continuous" description="Rectus femoris velocity dl/dt (eq. 4.10, negative shortening)">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 78 -->
     <ScalarVariable name="vs_velocity" valueReference="318" causality="output" variability="continuous" description="Vasti velocity dl/dt (eq. 4.10, negative shortening)">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 77 -->
+    <!-- 79 -->
     <ScalarVariable name="rf_metabolic_power" valueReference="319" causality="output" variability="continuous" description="Rectus femoris metabolic power (Umberger)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 78 -->
+    <!-- 80 -->
     <ScalarVariable name="vs_metabolic_power" valueReference="320" causality="output" variability="continuous" description="Vasti metabolic power (Umberger)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 79 -->
+    <!-- 81 -->
     <ScalarVariable name="rf_metabolic_energy" valueReference="321" causality="output" variability="continuous" description="Rectus femoris metabolic energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 80 -->
+    <!-- 82 -->
     <ScalarVariable name="vs_metabolic_energy" valueReference="322" causality="output" variability="continuous" description="Vasti metabolic energy">
       <Real unit="J"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
       <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
@@ -372,31 +378,33 @@
       <Unknown index="78"/>
       <Unknown index="79"/>
       <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
       <Unknown index="67"/>
       <Unknown index="68"/>
       <Unknown index="69"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
       <Unknown index="77"/>
       <Unknown index="78"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -31,6 +31,16 @@
 //!   instant is located by bisection and the step continues slipping (two DOF, torque =
 //!   capacity in the slip direction, `T * slip` dissipated); a slip that reaches zero is
 //!   located the same way and the clutch locks again if the capacity holds.
+//! - electromagnetic: the same friction mechanics with `e` the coil current (time constant
+//!   `tau_on` energised, `tau_off` de-energised) and an armature that pulls in at
+//!   `clutch_pull_in_current` and drops out at `clutch_drop_out_current`: capacity
+//!   `e * clutch_torque_capacity` while pulled in, 0 otherwise. The pull-in and drop-out
+//!   instants are solved exactly (`t = tau ln((e0 - u) / (threshold - u))`) and the step is
+//!   split there.
+//!
+//! `engagements` counts physical engagements (rigid: locks; friction: `e` rising through 0.5,
+//! checked after every internal step; electromagnetic: armature pull-ins), `commands` the
+//! command's off-to-on edges.
 
 use crate::drivetrain::{smooth_friction, BearingParams, ClutchModel, FlywheelParams};
 use crate::kinematics::{Geometry, LegKinematics, Pose};
@@ -193,10 +203,18 @@ pub struct Plant {
     pub kin: LegKinematics,
     pub x: X,
     pub coupling: Coupling,
-    /// Friction clutch engagement 0..1 (rigid: 0 or 1).
+    /// Friction clutch engagement / electromagnetic coil current 0..1 (rigid: 0 or 1).
     pub engagement: f64,
+    /// Electromagnetic clutch: armature pulled in (the friction and rigid models: unused).
+    pub armature: bool,
     pub command: bool,
+    /// Physical engagements since the start (see the module docs).
     pub engagements: u32,
+    /// Command off-to-on edges since the start.
+    pub commands: u32,
+    /// Whether the clutch counted as engaged after the last internal step (for counting the
+    /// friction model's engagements).
+    engaged_before: bool,
     pub last_jump: Option<LockJump>,
     /// Largest excess of the locked friction clutch's constraint torque over its capacity
     /// seen at any accepted Runge-Kutta stage (N m; <= 0 means the capacity always held). The
@@ -290,8 +308,11 @@ impl Plant {
             x,
             coupling: Coupling::Open,
             engagement: 0.0,
+            armature: false,
             command: false,
             engagements: 0,
+            commands: 0,
+            engaged_before: false,
             last_jump: None,
             max_capacity_excess: f64::NEG_INFINITY,
             energy0: 0.0,
@@ -331,13 +352,52 @@ impl Plant {
         self.energy_total() - self.energy0
     }
 
-    /// Capacity of the clutch at time `s` into an interval starting with engagement `e0`.
+    /// Capacity of the clutch at time `s` into an interval starting with engagement `e0`
+    /// (with the armature as it is: the caller splits intervals where it switches).
     #[inline]
     fn capacity(&self, e0: f64, s: f64) -> f64 {
         let fw = &self.p.flywheel;
-        let cmd = if self.command { 1.0 } else { 0.0 };
-        let e = cmd + (e0 - cmd) * (-s / fw.clutch_time_constant).exp();
-        e * fw.clutch_torque_capacity
+        if fw.clutch_model == ClutchModel::Electromagnetic && !self.armature {
+            return 0.0;
+        }
+        self.engagement_after(e0, s) * fw.clutch_torque_capacity
+    }
+
+    /// The torque the clutch can transmit now (N m; the rigid lock reports 0).
+    pub fn capacity_now(&self) -> f64 {
+        if !self.p.flywheel.enabled || self.p.flywheel.clutch_model == ClutchModel::Rigid {
+            0.0
+        } else {
+            self.capacity(self.engagement, 0.0)
+        }
+    }
+
+    /// Whether the clutch transmits torque as the `clutch_engaged` output reports it.
+    pub fn engaged(&self) -> bool {
+        self.p.flywheel.enabled
+            && match self.p.flywheel.clutch_model {
+                ClutchModel::Rigid => self.coupling == Coupling::Locked,
+                ClutchModel::Friction => self.engagement >= 0.5,
+                ClutchModel::Electromagnetic => self.armature,
+            }
+    }
+
+    /// Electromagnetic clutch: time from now (coil current `e0`) until the armature pulls in
+    /// or drops out under the current command, if it does.
+    fn armature_switch_in(&self, e0: f64) -> Option<f64> {
+        let fw = &self.p.flywheel;
+        if fw.clutch_model != ClutchModel::Electromagnetic {
+            return None;
+        }
+        let u = if self.command { 1.0 } else { 0.0 };
+        // Pulled in, the armature drops out only as the current decays (command off); open, it
+        // pulls in only as the current rises (command on).
+        if self.armature == self.command {
+            return None;
+        }
+        let thr = if self.armature { fw.clutch_drop_out_current } else { fw.clutch_pull_in_current };
+        let past = if self.armature { e0 <= thr } else { e0 >= thr };
+        Some(if past { 0.0 } else { fw.coil_time_constant(self.command) * ((e0 - u) / (thr - u)).ln() })
     }
 
     /// Derivatives and auxiliary quantities at state `x` with the given coupling and clutch
@@ -430,7 +490,7 @@ impl Plant {
 
     /// Evaluate at the current state with the current coupling.
     pub fn eval_now(&self, u: &Inputs) -> Eval {
-        let cap = self.engagement * self.p.flywheel.clutch_torque_capacity;
+        let cap = self.capacity(self.engagement, 0.0);
         self.eval(&self.x, self.coupling, cap, u)
     }
 
@@ -443,7 +503,7 @@ impl Plant {
             Order::Rk4 => &RK4,
             Order::Dp5 => &DP5,
         };
-        let friction = self.p.flywheel.clutch_model == ClutchModel::Friction;
+        let friction = self.p.flywheel.clutch_model != ClutchModel::Rigid;
         let mut excess = f64::NEG_INFINITY;
         let mut k = [[0.0; N]; 6];
         let mut xt = [0.0; N];
@@ -484,7 +544,7 @@ impl Plant {
 
     fn engagement_after(&self, e0: f64, s: f64) -> f64 {
         let cmd = if self.command { 1.0 } else { 0.0 };
-        cmd + (e0 - cmd) * (-s / self.p.flywheel.clutch_time_constant).exp()
+        cmd + (e0 - cmd) * (-s / self.p.flywheel.coil_time_constant(self.command)).exp()
     }
 
     /// Lock crank and flywheel conserving `I w + (I_f/R) w_f` (drive mode: the crank keeps its
@@ -533,12 +593,13 @@ impl Plant {
             return;
         }
         if cmd && !self.command {
-            self.engagements += 1;
+            self.commands += 1;
         }
         self.command = cmd;
         if self.p.flywheel.clutch_model == ClutchModel::Rigid {
             if cmd && self.coupling != Coupling::Locked {
                 self.engagement = 1.0;
+                self.engagements += 1;
                 self.lock();
             } else if !cmd {
                 self.engagement = 0.0;
@@ -566,7 +627,7 @@ impl Plant {
     }
 
     fn internal_step(&mut self, h: f64, u: &Inputs) {
-        let friction = self.p.flywheel.enabled && self.p.flywheel.clutch_model == ClutchModel::Friction;
+        let friction = self.p.flywheel.enabled && self.p.flywheel.clutch_model != ClutchModel::Rigid;
         if !friction {
             let (x, _) = self.rk_step(&self.x, h, self.coupling, self.engagement, u, false);
             self.x = x;
@@ -580,7 +641,10 @@ impl Plant {
                 break;
             }
             let e0 = self.engagement;
-            let cap_end = self.capacity(e0, left);
+            // An armature switch inside the interval ends it there.
+            let switch = self.armature_switch_in(e0).filter(|&t| t < left);
+            let span = switch.unwrap_or(left);
+            let cap_end = self.capacity(e0, span);
             if self.capacity(e0, 0.0) < CAP_EPS && cap_end < CAP_EPS {
                 self.coupling = Coupling::Open;
             } else if self.coupling == Coupling::Open {
@@ -595,16 +659,29 @@ impl Plant {
             }
             let used = match self.coupling {
                 Coupling::Open => {
-                    let (x, _) = self.rk_step(&self.x, left, Coupling::Open, e0, u, false);
-                    self.x = x;
-                    left
+                    if span > 0.0 {
+                        let (x, _) = self.rk_step(&self.x, span, Coupling::Open, e0, u, false);
+                        self.x = x;
+                    }
+                    span
                 }
-                Coupling::Locked => self.advance_locked(left, e0, u),
-                Coupling::Slipping(s) => self.advance_slipping(left, e0, s, u),
+                Coupling::Locked => self.advance_locked(span, e0, u),
+                Coupling::Slipping(s) => self.advance_slipping(span, e0, s, u),
             };
             self.engagement = self.engagement_after(e0, used);
             self.time += used;
             left -= used;
+            if switch.is_some_and(|t| used >= t) {
+                // The armature pulls in (a physical engagement) or drops out (torque gone).
+                self.armature = !self.armature;
+                if self.armature {
+                    self.engagements += 1;
+                    self.engagement = if self.command { self.p.flywheel.clutch_pull_in_current } else { self.engagement };
+                } else {
+                    self.engagement = self.p.flywheel.clutch_drop_out_current;
+                    self.coupling = Coupling::Open;
+                }
+            }
         }
         if left > 0.0 {
             // pathological chattering: finish the interval in the current mode
@@ -612,6 +689,13 @@ impl Plant {
             self.x = x;
             self.engagement = self.engagement_after(self.engagement, left);
             self.time += left;
+        }
+        if self.p.flywheel.clutch_model == ClutchModel::Friction {
+            let engaged = self.engaged();
+            if engaged && !self.engaged_before {
+                self.engagements += 1;
+            }
+            self.engaged_before = engaged;
         }
     }
 

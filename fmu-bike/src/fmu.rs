@@ -7,7 +7,6 @@
 //! inputs by value reference, advances the [`Plant`] and writes every output. No lookups by
 //! name and no allocation while stepping.
 
-use crate::drivetrain::ClutchModel;
 use crate::dynamics::{Coupling, Inputs, Plant, PlantParams, E_CL, E_DISS, E_EL, W_DRV, W_LOAD, W_MUS};
 use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
@@ -55,11 +54,11 @@ fmi2_export::fmu_variables! {
         17 gear_ratio: Real = 0.83, min = 0.01, max = 100.0 => flywheel.gear_ratio;
         /// Flywheel bearing friction torque (regularised Coulomb)
         18 flywheel_friction_torque: Real = 0.005, unit = "N.m", min = 0.0, max = 10000.0 => flywheel.friction_torque;
-        /// 0 rigid (momentum-conserving lock), 1 friction (lag, torque capacity, slip)
-        19 clutch_model: Integer = 0, min = 0.0, max = 1.0 => flywheel.clutch_model;
-        /// Friction clutch torque capacity, crank side
+        /// 0 rigid (the thesis's momentum-conserving lock), 1 friction (first-order lag, torque capacity, slip), 2 electromagnetic (coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet)
+        19 clutch_model: Integer = 2, min = 0.0, max = 2.0 => flywheel.clutch_model;
+        /// Friction and electromagnetic clutch torque capacity at rated current, crank side
         20 clutch_torque_capacity: Real = 10.0, unit = "N.m", min = 0.0, max = 10000.0 => flywheel.clutch_torque_capacity;
-        /// Friction clutch engagement time constant
+        /// Friction clutch engagement time constant; electromagnetic: coil time constant when energised (pull-in after tau ln(1 / (1 - pull-in current)))
         21 clutch_time_constant: Real = 0.02, unit = "s", min = 1e-4, max = 100.0 => flywheel.clutch_time_constant;
         /// 0 free, 1 crank driven at drive_cadence (reference knee trajectories, thesis ch. 3.2)
         22 drive_mode: Integer = 0, min = 0.0, max = 1.0 => drive_mode;
@@ -81,6 +80,12 @@ fmi2_export::fmu_variables! {
         30 min_knee_flexion: Real = 25.0 * PI / 180.0, unit = "rad", display = "deg", min = 0.0, max = PI / 2.0 => geometry.min_knee_flexion;
         /// Internal fixed-step integrator: 5 Dormand-Prince 5th order (default), 4 classic RK4
         31 integrator_order: Integer = 5, min = 4.0, max = 5.0 => integrator_order;
+        /// Electromagnetic clutch: coil time constant when de-energised (release after tau ln(pull-in current / drop-out current) from pull-in)
+        32 clutch_release_time_constant: Real = 0.03, unit = "s", min = 1e-4, max = 100.0 => flywheel.clutch_release_time_constant;
+        /// Electromagnetic clutch: coil current (fraction of rated) at which the armature pulls in and torque appears
+        33 clutch_pull_in_current: Real = 0.5, min = 0.01, max = 0.99 => flywheel.clutch_pull_in_current;
+        /// Electromagnetic clutch: coil current at which the armature drops out and torque vanishes (at most the pull-in current)
+        34 clutch_drop_out_current: Real = 0.25, min = 0.01, max = 0.99 => flywheel.clutch_drop_out_current;
     }
     inputs -> Inputs {
         /// Right quadriceps knee extension torque
@@ -141,9 +146,9 @@ fmi2_export::fmu_variables! {
         320 elastic_energy: Real, unit = "J", depends = &[];
         /// Energy dissipated by joint damping and bearing friction since the start
         321 dissipated_energy: Real, unit = "J", depends = &[];
-        /// Clutch engaged (rigid: locked; friction: engagement >= 0.5)
+        /// Clutch engaged (rigid: locked; friction: engagement >= 0.5; electromagnetic: armature pulled in)
         322 clutch_engaged: Boolean, depends = &[];
-        /// Number of clutch engagements (command off-to-on) since the start
+        /// Number of physical clutch engagements since the start (rigid: locks; friction: engagement rising through 0.5; electromagnetic: armature pull-ins)
         323 clutch_engagements: Integer, depends = &[];
         /// Energy dissipated in the clutch (rigid lock losses, friction slip) since the start
         324 clutch_dissipated_energy: Real, unit = "J", depends = &[];
@@ -151,7 +156,7 @@ fmi2_export::fmu_variables! {
         325 effective_inertia: Real, unit = "kg.m2", depends = &[];
         /// Torque the clutch transmits from crank to flywheel, crank side
         326 clutch_torque: Real, unit = "N.m", depends = &["right_knee_extension_torque", "right_hip_flexion_torque", "left_knee_extension_torque", "left_hip_flexion_torque", "load_torque", "clutch_command"];
-        /// Clutch engagement 0..1 (friction model: lagged command)
+        /// Clutch engagement 0..1 (friction: lagged command; electromagnetic: coil current)
         327 clutch_engagement: Real, depends = &[];
         /// Torque the drive applies to the crank in drive mode
         328 drive_torque: Real, unit = "N.m", depends = &["right_knee_extension_torque", "right_hip_flexion_torque", "left_knee_extension_torque", "left_hip_flexion_torque", "load_torque", "clutch_command"];
@@ -165,6 +170,10 @@ fmi2_export::fmu_variables! {
         332 energy_balance_error: Real, unit = "J", depends = &[];
         /// Flywheel rotation angle since the start
         333 flywheel_angle: Real, unit = "rad", display = "deg", depends = &[];
+        /// Number of clutch command off-to-on edges since the start (a command shorter than the clutch's pull-in time engages nothing)
+        334 clutch_commands: Integer, depends = &[];
+        /// Torque the clutch can transmit now, crank side (rigid: unbounded when locked, reported 0)
+        335 clutch_capacity: Real, unit = "N.m", depends = &[];
     }
 }
 
@@ -229,13 +238,10 @@ pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
     v.set_real(vr::drive_work, x[W_DRV]);
     let total = ke + pe + x[E_EL] + x[E_DISS] + x[E_CL] - x[W_MUS] + x[W_LOAD] - x[W_DRV];
     v.set_real(vr::energy_balance_error, total - plant.energy0);
-    let engaged = p.flywheel.enabled
-        && match p.flywheel.clutch_model {
-            ClutchModel::Rigid => coupled,
-            ClutchModel::Friction => plant.engagement >= 0.5,
-        };
-    v.set_boolean(vr::clutch_engaged, engaged);
+    v.set_boolean(vr::clutch_engaged, plant.engaged());
     v.set_integer(vr::clutch_engagements, plant.engagements.min(i32::MAX as u32) as i32);
+    v.set_integer(vr::clutch_commands, plant.commands.min(i32::MAX as u32) as i32);
+    v.set_real(vr::clutch_capacity, plant.capacity_now());
     v.set_real(vr::clutch_torque, ev.clutch_torque);
     v.set_real(vr::clutch_engagement, plant.engagement);
     v.set_real(vr::drive_torque, ev.drive_torque);

@@ -1,4 +1,5 @@
-//! Clutch and gear: rigid lock (momentum, loss formula), friction capacity, gear ratio.
+//! Clutch and gear: rigid lock (momentum, loss formula), friction capacity, the
+//! electromagnetic clutch's pull-in and release times and capacity, gear ratio.
 
 mod common;
 use common::*;
@@ -21,6 +22,7 @@ fn set_inputs(inst: &mut fmi2_export::Instance<fmu_bike::fmu::BikeFmu>, knee: f6
 fn rigid_clutch_conserves_momentum_and_records_the_loss() {
     let r = 0.83;
     let mut inst = new_init(&[
+        P::I(vr::clutch_model, 0),
         P::R(vr::initial_crank_speed, 3.0),
         P::R(vr::initial_flywheel_speed, 7.0),
         P::R(vr::gear_ratio, r),
@@ -118,6 +120,7 @@ fn friction_clutch_respects_its_capacity() {
 fn gear_half_doubles_flywheel_speed_and_refers_inertia() {
     let r = 0.5;
     let mut inst = new_init(&[
+        P::I(vr::clutch_model, 0),
         P::R(vr::gear_ratio, r),
         P::R(vr::gravity, 0.0),
         P::I(vr::passive_model, 0),
@@ -145,4 +148,66 @@ fn gear_half_doubles_flywheel_speed_and_refers_inertia() {
         assert!((wf - 2.0 * w).abs() <= 1e-9 * (1.0 + w.abs()), "{wf} vs 2 * {w}");
     }
     assert!(real(&mut inst, vr::crank_speed).abs() > 0.1);
+}
+
+/// The electromagnetic clutch (the default): the armature pulls in tau_on ln 2 after the
+/// command and drops out tau_off ln 4 after it ends (from full current); a command shorter
+/// than the pull-in time engages nothing; the torque never exceeds current * capacity; the
+/// energy audit closes; and under a command that toggles every step no engagement is
+/// shorter than the pull-in time.
+#[test]
+fn electromagnetic_clutch_pulls_in_and_releases_as_its_data_sheet_says() {
+    let (tau_on, tau_off, cap) = (0.02, 0.03, 10.0);
+    let h = 1e-4;
+    let run = |pattern: &dyn Fn(usize) -> bool, steps: usize| {
+        let mut inst = new_init(&[P::R(vr::initial_crank_speed, 3.0), P::R(vr::initial_flywheel_speed, 5.0)]);
+        let mut engaged = Vec::with_capacity(steps);
+        let mut max_ratio: f64 = 0.0;
+        for k in 0..steps {
+            set_inputs(&mut inst, 5.0, pattern(k));
+            assert_eq!(inst.do_step(k as f64 * h, h), Status::Ok);
+            engaged.push(boolean(&mut inst, vr::clutch_engaged));
+            let (tc, c) = (real(&mut inst, vr::clutch_torque), real(&mut inst, vr::clutch_capacity));
+            assert!(tc.abs() <= c * (1.0 + 1e-9) + 1e-12, "torque {tc} above capacity {c}");
+            assert!(c <= real(&mut inst, vr::clutch_engagement) * cap * (1.0 + 1e-12));
+            if c > 0.0 {
+                max_ratio = max_ratio.max(tc.abs() / c);
+            }
+        }
+        let err = real(&mut inst, vr::energy_balance_error);
+        let plant = inst.model().plant().unwrap();
+        (engaged, plant.engagements, plant.commands, err, max_ratio)
+    };
+    // On for 0.2 s from t = 0, then off.
+    let (engaged, n, commands, err, _) = run(&|k| k < 2000, 4000);
+    let first_on = engaged.iter().position(|&e| e).unwrap();
+    let first_off = 2000 + engaged[2000..].iter().position(|&e| !e).unwrap();
+    let (pull_in, release) = (tau_on * 2f64.ln(), tau_off * (1.0f64 / 0.25).ln());
+    assert!((first_on as f64 * h - pull_in).abs() <= h, "pull-in at {} s, expected {pull_in}", first_on as f64 * h);
+    // from (nearly) full current 1 - exp(-0.2 / 0.02)
+    let i_end = 1.0 - (-10.0f64).exp();
+    let expect_release = tau_off * (i_end / 0.25).ln();
+    assert!(((first_off - 2000) as f64 * h - expect_release).abs() <= h, "release {} s, expected {expect_release} (~{release})", (first_off - 2000) as f64 * h);
+    assert_eq!((n, commands), (1, 1));
+    assert!(err.abs() < 1e-8, "energy audit {err} J");
+    // A 10 ms command (< 13.9 ms pull-in) engages nothing.
+    let (engaged, n, commands, _, _) = run(&|k| (100..200).contains(&k), 1000);
+    assert!(engaged.iter().all(|e| !e) && n == 0 && commands == 1);
+    // 15 ms pulses (just past the pull-in time) every 80 ms, and 5 ms toggling in between:
+    // every engagement lasts at least the pull-in time.
+    let (engaged, n, commands, err, max_ratio) = run(&|k| k % 800 < 150 || (k % 800 > 400 && (k / 50) % 2 == 0 && k % 800 < 500), 6000);
+    let mut runs = Vec::new();
+    let mut len = 0;
+    for &e in &engaged {
+        if e {
+            len += 1;
+        } else if len > 0 {
+            runs.push(len);
+            len = 0;
+        }
+    }
+    assert!(n >= 7 && commands > n, "{n} engagements from {commands} commands");
+    assert!(runs.iter().all(|&r| r as f64 * h >= pull_in), "engagements of {:?} steps of {h} s", runs);
+    assert!(err.abs() < 1e-8, "energy audit {err} J");
+    assert!(max_ratio > 0.999, "the clutch slipped at its capacity");
 }

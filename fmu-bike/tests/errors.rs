@@ -40,7 +40,8 @@ fn invalid_parameters_fail_initialisation_naming_the_parameter() {
         (P::R(vr::max_internal_step, 0.0), "max_internal_step"),
         (P::R(vr::knee_damping, -1.0), "knee_damping"),
         (P::I(vr::passive_model, 7), "passive_model"),
-        (P::I(vr::clutch_model, 2), "clutch_model"),
+        (P::I(vr::clutch_model, 3), "clutch_model"),
+        (P::R(vr::clutch_drop_out_current, 0.6), "clutch_drop_out_current"),
         (P::I(vr::drive_mode, -1), "drive_mode"),
         (P::R(vr::clutch_time_constant, 0.0), "clutch_time_constant"),
     ];

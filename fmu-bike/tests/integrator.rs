@@ -71,7 +71,7 @@ fn rk4_option_is_fourth_order() {
 fn drive_mode_follows_cadence_exactly() {
     let cadence = 35.0 * std::f64::consts::PI / 30.0;
     let th0 = 110f64.to_radians();
-    let mut inst = new_init(&[P::I(vr::drive_mode, 1), P::B(vr::clutch_command, true)]);
+    let mut inst = new_init(&[P::I(vr::drive_mode, 1), P::I(vr::clutch_model, 0), P::B(vr::clutch_command, true)]);
     let kin = LegKinematics::new(&Geometry::default());
     let h = 0.0037;
     let mut t = 0.0;

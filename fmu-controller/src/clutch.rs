@@ -17,6 +17,22 @@
 //! columns = flywheel speed. With that reading Table 4.5 is the Boolean rule with the
 //! reference between the Slow and Fast sets, so the crank and flywheel sets are placed
 //! relative to the cadence reference (see [`ClutchSets`]).
+//!
+//! ## The diagonal: printed tables and the thesis's principle
+//! Both tables put Off on their diagonal (crank and flywheel, or knee and flywheel, in the
+//! same set), although the thesis's stated principle (the text before Table 4.5) is to assist
+//! whenever the crank is below the reference and the flywheel faster, and to brake whenever
+//! the crank is above it and the flywheel slower. Four coarse sets cannot tell a flywheel at
+//! 30 rpm from a crank at 2 rpm: both are VerySlow, so the printed table never lets the
+//! flywheel help a crank that is stalling (a 1200 s session with T_fat = 4 s stalls this
+//! way). [`RuleTable::Principle`] (the default, `clutch_rule_table = 1`) keeps every printed
+//! off-diagonal cell and decides the diagonal cells by the sign of the speed difference
+//! (flywheel - crank, or flywheel - |knee speed|), through two PI-shaped sets Neg and Pos that
+//! cross at 0.5 at equal speeds (full beyond -/+ half the set spacing). With it the logic
+//! engages exactly where the principle says, everywhere in the speed plane (tests below);
+//! [`RuleTable::Printed`] (`clutch_rule_table = 0`) is the tables as printed. At equal speeds
+//! (a locked clutch) the diagonal decides 0.5, so the clutch releases, as the principle asks
+//! (the energy exchange is over).
 
 use crate::fuzzy::{sigma_for_half_overlap, AndOp, FuzzyInput, Mf, RuleBase, Sugeno, ANY};
 use serde::{Deserialize, Serialize};
@@ -50,6 +66,26 @@ impl ClutchLogic {
 impl fmi2_export::Bind<i32> for ClutchLogic {
     fn bind(v: i32) -> Result<Self, String> {
         ClutchLogic::from_int(v).ok_or_else(|| "must be 0 (off), 1 (boolean_crank), 2 (fuzzy_crank) or 3 (fuzzy_knee)".to_string())
+    }
+}
+
+/// `clutch_rule_table` values: the diagonal of Tables 4.5 and 3.2 (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum RuleTable {
+    /// The tables as printed: Off on the diagonal.
+    Printed = 0,
+    /// The diagonal decided by the speed difference, as the thesis's principle says.
+    #[default]
+    Principle = 1,
+}
+
+impl fmi2_export::Bind<i32> for RuleTable {
+    fn bind(v: i32) -> Result<Self, String> {
+        match v {
+            0 => Ok(RuleTable::Printed),
+            1 => Ok(RuleTable::Principle),
+            _ => Err("must be 0 (tables as printed) or 1 (diagonal by the speed difference)".into()),
+        }
     }
 }
 
@@ -179,6 +215,18 @@ impl ClutchSets {
         )
     }
 
+    /// Neg / Pos on a speed difference (rad/s): PI-shaped, crossing at 0.5 at 0, full beyond
+    /// -/+ half the crank set spacing.
+    pub fn difference_sets(&self) -> FuzzyInput {
+        let w = 0.5 * self.spacing;
+        let inf = f64::INFINITY;
+        FuzzyInput::new(
+            &[Mf::PiShaped { a: -inf, b: -inf, c: -w, d: w }, Mf::PiShaped { a: -w, b: w, c: inf, d: inf }],
+            -inf,
+            inf,
+        )
+    }
+
     pub fn knee_speed_sets(&self) -> FuzzyInput {
         FuzzyInput::gaussian_partition(4, 0.0, self.knee_speed_max)
     }
@@ -208,17 +256,30 @@ impl ClutchSets {
 /// Indices of the fuzzy-crank inputs.
 pub const FC_CRANK: usize = 0;
 pub const FC_FLYWHEEL: usize = 1;
+/// Scaled flywheel speed - crank speed (used by [`RuleTable::Principle`]).
+pub const FC_DIFFERENCE: usize = 2;
 
 /// The chapter-4 Sugeno logic: inputs (crank speed - reference, scaled flywheel speed -
-/// reference), four modified-Gaussian sets each, the 16 rules of `table`
-/// (`table[flywheel][crank]`), consequents Off = 0 and On = 1, product AND, weighted
-/// average (eq. A.9).
-pub fn fuzzy_crank_system(sets: &ClutchSets, table: &[[bool; 4]; 4]) -> Sugeno {
+/// reference, scaled flywheel speed - crank speed), four modified-Gaussian sets on each
+/// speed, the 16 cells of `table` (`table[flywheel][crank]`), consequents Off = 0 and On = 1,
+/// product AND, weighted average (eq. A.9). With [`RuleTable::Principle`] each diagonal cell
+/// is two rules on the difference: below the reference (VerySlow, Slow) On if the flywheel
+/// is faster, above it (Fast, VeryFast) On if it is slower; printed, the difference is unused.
+pub fn fuzzy_crank_system(sets: &ClutchSets, table: &[[bool; 4]; 4], rules: RuleTable) -> Sugeno {
     let v = sets.crank_speed_sets();
-    let mut base = RuleBase::new(&[v, v], AndOp::Product);
+    let mut base = RuleBase::new(&[v, v, sets.difference_sets()], AndOp::Product);
     for (f, row) in table.iter().enumerate() {
         for (c, &on) in row.iter().enumerate() {
-            base.add_rule(&[c as u8, f as u8], on as u8, 2).expect("16 rules fit");
+            if rules == RuleTable::Principle && (on || c == f) {
+                // Assist below the reference (VerySlow, Slow) needs a faster flywheel, brake
+                // above it a slower one.
+                let below = c < 2;
+                for (d, flywheel_faster) in [(0u8, false), (1, true)] {
+                    base.add_rule(&[c as u8, f as u8, d], (below == flywheel_faster) as u8, 2).expect("30 rules fit");
+                }
+            } else {
+                base.add_rule(&[c as u8, f as u8, ANY], on as u8, 2).expect("30 rules fit");
+            }
         }
     }
     Sugeno::new(base, &[0.0, 1.0])
@@ -231,17 +292,25 @@ pub const FK_RIGHT_KNEE_SPEED: usize = 2;
 pub const FK_RIGHT_ERROR: usize = 3;
 pub const FK_LEFT_KNEE_SPEED: usize = 4;
 pub const FK_LEFT_ERROR: usize = 5;
+/// Scaled flywheel speed - |right knee speed|, - |left knee speed| ([`RuleTable::Principle`]).
+pub const FK_RIGHT_DIFFERENCE: usize = 6;
+pub const FK_LEFT_DIFFERENCE: usize = 7;
 
 /// The chapter-3 scenario-I Sugeno logic (Figure 3.28) for both legs in one system: inputs
 /// crank angle (Right/Left PI-shaped sets select the leg, the thesis's "crank angle is used
 /// to differentiate between" the two engagement blocks), scaled flywheel speed, and per
 /// leg |knee speed| and tracking error (knee angle - reference, rad; positive = behind in
-/// push, assist needed). For each side, knee set, flywheel set and error sign one rule
-/// (2 x 4 x 4 x 2 = 64), consequent On (1) where `table` says so for that error sign, else
-/// Off (0). Product AND, weighted average.
-pub fn fuzzy_knee_system(sets: &ClutchSets, table: &[[KneeCell; 4]; 4]) -> Sugeno {
+/// push, assist needed), and per leg the difference scaled flywheel speed - |knee speed|.
+/// For each side, knee set, flywheel set and error sign one rule (2 x 4 x 4 x 2 = 64),
+/// consequent On (1) where `table` says so for that error sign, else Off (0). With
+/// [`RuleTable::Principle`] each diagonal cell (knee and flywheel in the same set) and each
+/// On cell is two rules on that leg's difference: On if the error is positive and the
+/// flywheel faster, or negative and the flywheel slower (what Table 3.2's off-diagonal cells
+/// say). Product AND, weighted average.
+pub fn fuzzy_knee_system(sets: &ClutchSets, table: &[[KneeCell; 4]; 4], rules: RuleTable) -> Sugeno {
     let speeds = sets.knee_speed_sets();
-    let inputs = [sets.side_sets(), speeds, speeds, sets.error_sets(), speeds, sets.error_sets()];
+    let diff = sets.difference_sets();
+    let inputs = [sets.side_sets(), speeds, speeds, sets.error_sets(), speeds, sets.error_sets(), diff, diff];
     let mut base = RuleBase::new(&inputs, AndOp::Product);
     for side in 0..2u8 {
         for (k, row) in table.iter().enumerate() {
@@ -252,9 +321,14 @@ pub fn fuzzy_knee_system(sets: &ClutchSets, table: &[[KneeCell; 4]; 4]) -> Sugen
                         KneeCell::OnIfPos => err == 1,
                         KneeCell::OnIfNeg => err == 0,
                     };
-                    let (kr, er, kl, el) =
-                        if side == 0 { (k as u8, err, ANY, ANY) } else { (ANY, ANY, k as u8, err) };
-                    base.add_rule(&[side, f as u8, kr, er, kl, el], on as u8, 2).expect("64 rules fit");
+                    // The principle: diagonal cells, and On cells, by the difference's sign.
+                    let by_difference = rules == RuleTable::Principle && (k == f || on);
+                    let diffs: &[(u8, bool)] = if by_difference { &[(0, err == 0), (1, err == 1)] } else { &[(ANY, on)] };
+                    for &(d, on) in diffs {
+                        let (kr, er, kl, el, dr, dl) =
+                            if side == 0 { (k as u8, err, ANY, ANY, d, ANY) } else { (ANY, ANY, k as u8, err, ANY, d) };
+                        base.add_rule(&[side, f as u8, kr, er, kl, el, dr, dl], on as u8, 2).expect("the rules fit");
+                    }
                 }
             }
         }
@@ -332,11 +406,11 @@ mod tests {
     #[test]
     fn fuzzy_crank_reproduces_table_4_5_at_set_centres() {
         let sets = ClutchSets::default();
-        let sys = fuzzy_crank_system(&sets, &TABLE_4_5);
+        let sys = fuzzy_crank_system(&sets, &TABLE_4_5, RuleTable::Printed);
         let v = sets.crank_speed_sets();
         for (f, row) in TABLE_4_5.iter().enumerate() {
             for (c, &on) in row.iter().enumerate() {
-                let x = [v.sets[c].centre(), v.sets[f].centre()];
+                let x = [v.sets[c].centre(), v.sets[f].centre(), v.sets[f].centre() - v.sets[c].centre()];
                 let d = sys.eval(&x);
                 if on {
                     assert!(d > 0.75, "{} crank / {} flywheel: {d}", SPEED_TERMS_4_5[c], SPEED_TERMS_4_5[f]);
@@ -350,14 +424,14 @@ mod tests {
     #[test]
     fn fuzzy_knee_reproduces_table_3_2_at_set_centres() {
         let sets = ClutchSets::default();
-        let sys = fuzzy_knee_system(&sets, &TABLE_3_2);
+        let sys = fuzzy_knee_system(&sets, &TABLE_3_2, RuleTable::Printed);
         let speeds = sets.knee_speed_sets();
         let w = sets.knee_error_width;
         for (side, angle) in [(0usize, sets.knee_right_centre), (1, sets.knee_right_centre + PI)] {
             for (k, row) in TABLE_3_2.iter().enumerate() {
                 for (f, &cell) in row.iter().enumerate() {
                     for (err, e) in [(0u8, -2.0 * w), (1, 2.0 * w)] {
-                        let mut x = [0.0; 6];
+                        let mut x = [0.0; 8];
                         x[FK_CRANK_ANGLE] = angle;
                         x[FK_FLYWHEEL] = speeds.sets[f].centre();
                         // The selected leg at the set centre; the other leg's inputs are
@@ -388,7 +462,7 @@ mod tests {
         }
         // Negative knee speeds (extension) are compared by magnitude by the caller; the
         // flywheel-vs-knee ordering also holds off centre.
-        let mut x = [0.0; 6];
+        let mut x = [0.0; 8];
         x[FK_CRANK_ANGLE] = sets.knee_right_centre;
         x[FK_FLYWHEEL] = 5.0;
         x[FK_RIGHT_KNEE_SPEED] = 1.0;
@@ -396,5 +470,96 @@ mod tests {
         assert!(sys.eval(&x) > 0.9);
         x[FK_RIGHT_ERROR] = -1.0;
         assert!(sys.eval(&x) < 0.1);
+    }
+
+    /// The principle, for a crank at `c` and a (scaled) flywheel at `f` against `r`: assist
+    /// when the crank is slow and the flywheel faster, brake when the crank is fast and the
+    /// flywheel slower.
+    fn principle(c: f64, f: f64, r: f64) -> bool {
+        (c < r && f > c) || (c > r && f < c)
+    }
+
+    /// Every region of the speed plane: crank 0..70 rpm, flywheel 0..100 rpm (referred and
+    /// scaled) against a 35 rpm reference, on a 0.5 rpm grid, away from the boundaries
+    /// (1 rpm from the reference and from equal speeds). The Boolean logic and the Sugeno
+    /// crank logic with the principle's diagonal agree with the principle everywhere; the
+    /// printed Table 4.5 does not (its VerySlow/VerySlow blind spot is shown).
+    #[test]
+    fn crank_logics_follow_the_principle_everywhere_in_the_speed_plane() {
+        let rpm = PI / 30.0;
+        let r = 35.0 * rpm;
+        let sets = ClutchSets::default();
+        let sugeno = fuzzy_crank_system(&sets, &TABLE_4_5, RuleTable::Principle);
+        let printed = fuzzy_crank_system(&sets, &TABLE_4_5, RuleTable::Printed);
+        let (mut checked, mut printed_wrong) = (0, 0);
+        for ci in 0..=140 {
+            for fi in 0..=200 {
+                let (c, f) = (ci as f64 * 0.5 * rpm, fi as f64 * 0.5 * rpm);
+                if (c - r).abs() < 1.0 * rpm || (f - c).abs() < 1.0 * rpm {
+                    continue;
+                }
+                let want = principle(c, f, r);
+                assert_eq!(boolean_crank(c, f, r) > 0.5, want, "Boolean at crank {} rpm, flywheel {} rpm", c / rpm, f / rpm);
+                let d = sugeno.eval(&[c - r, f - r, f - c]);
+                assert_eq!(d > 0.5, want, "Sugeno {d} at crank {} rpm, flywheel {} rpm", c / rpm, f / rpm);
+                if (printed.eval(&[c - r, f - r, f - c]) > 0.5) != want {
+                    printed_wrong += 1;
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 20000, "{checked}");
+        // The printed table: a crank at 2 rpm and a flywheel at 20 rpm (scaled) are both
+        // VerySlow: Off, although the flywheel could assist.
+        assert!(printed.eval(&[2.0 * rpm - r, 20.0 * rpm - r, 18.0 * rpm]) < 0.01);
+        assert!(sugeno.eval(&[2.0 * rpm - r, 20.0 * rpm - r, 18.0 * rpm]) > 0.99);
+        assert!(printed_wrong > 1000, "the printed table disagrees in {printed_wrong} points");
+        // Equal speeds (a locked clutch): at most 0.5, the clutch releases.
+        for ci in 0..=140 {
+            let x = ci as f64 * 0.5 * rpm;
+            assert!(sugeno.eval(&[x - r, x - r, 0.0]) <= 0.5 + 1e-12, "locked at {} rpm", x / rpm);
+        }
+    }
+
+    /// The knee logic with the principle's diagonal engages, for the leg the crank angle
+    /// selects, exactly when the tracking error asks for assistance (positive) and the
+    /// flywheel is faster than the knee, or for braking (negative) and it is slower;
+    /// everywhere on a grid of knee and flywheel speeds 0..6 rad/s, away from equal speeds.
+    #[test]
+    fn knee_logic_follows_the_principle_everywhere() {
+        let sets = ClutchSets::default();
+        let sys = fuzzy_knee_system(&sets, &TABLE_3_2, RuleTable::Principle);
+        let printed = fuzzy_knee_system(&sets, &TABLE_3_2, RuleTable::Printed);
+        let mut printed_wrong = 0;
+        for (angle, right) in [(sets.knee_right_centre, true), (sets.knee_right_centre + PI, false)] {
+            for ki in 0..=60 {
+                for fi in 0..=60 {
+                    let (k, f) = (ki as f64 * 0.1, fi as f64 * 0.1);
+                    if (f - k).abs() < 0.3 {
+                        continue;
+                    }
+                    for e in [-0.2, 0.2] {
+                        let mut x = [0.0; 8];
+                        x[FK_CRANK_ANGLE] = angle;
+                        x[FK_FLYWHEEL] = f;
+                        let (ks, es, ds) = if right {
+                            (FK_RIGHT_KNEE_SPEED, FK_RIGHT_ERROR, FK_RIGHT_DIFFERENCE)
+                        } else {
+                            (FK_LEFT_KNEE_SPEED, FK_LEFT_ERROR, FK_LEFT_DIFFERENCE)
+                        };
+                        x[ks] = k;
+                        x[es] = e;
+                        x[ds] = f - k;
+                        let want = (e > 0.0 && f > k) || (e < 0.0 && f < k);
+                        let d = sys.eval(&x);
+                        assert_eq!(d > 0.5, want, "{d}: right {right} knee {k} flywheel {f} error {e}");
+                        if (printed.eval(&x) > 0.5) != want {
+                            printed_wrong += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(printed_wrong > 100, "the printed Table 3.2 disagrees on its diagonal ({printed_wrong} points)");
     }
 }

@@ -22,7 +22,7 @@
 //! that fall inside it (possibly none) and the outputs hold the last tick's values
 //! (zero-order hold), so the tick times never depend on the step size.
 
-use crate::clutch::{self, ClutchLogic, ClutchSets};
+use crate::clutch::{self, ClutchLogic, ClutchSets, RuleTable};
 use crate::fuzzy::{Mamdani, Sugeno};
 use crate::phases::{Leg, Phase, PhasePlan, Window};
 use crate::stimulation::{pd_fuzzy_system, ErrorRate, FuzzyGains, Pid, PidGains, TABLE_4_4};
@@ -103,6 +103,9 @@ pub struct ControllerParams {
     /// Speed hysteresis of the crank logics (rad/s), 0 = the thesis; see [`Controller`].
     pub clutch_hysteresis: f64,
     pub clutch_sets: ClutchSets,
+    /// The diagonal of Tables 4.5 and 3.2: as printed, or by the speed difference (the
+    /// thesis's principle; the default). See [`crate::clutch`].
+    pub clutch_rule_table: RuleTable,
 }
 
 impl Default for ControllerParams {
@@ -131,6 +134,7 @@ impl Default for ControllerParams {
             clutch_min_dwell: 0.0,
             clutch_hysteresis: 0.0,
             clutch_sets: ClutchSets::default(),
+            clutch_rule_table: RuleTable::Principle,
         }
     }
 }
@@ -258,8 +262,8 @@ impl Controller {
         Ok(Controller {
             params,
             flc: pd_fuzzy_system(&TABLE_4_4),
-            crank_logic: clutch::fuzzy_crank_system(&params.clutch_sets, &clutch::TABLE_4_5),
-            knee_logic: clutch::fuzzy_knee_system(&params.clutch_sets, &clutch::TABLE_3_2),
+            crank_logic: clutch::fuzzy_crank_system(&params.clutch_sets, &clutch::TABLE_4_5, params.clutch_rule_table),
+            knee_logic: clutch::fuzzy_knee_system(&params.clutch_sets, &clutch::TABLE_3_2, params.clutch_rule_table),
             legs: [LegState::default(); 2],
             engaged: false,
             branch: 0.0,
@@ -369,16 +373,19 @@ impl Controller {
             ClutchLogic::Off => 0.0,
             ClutchLogic::BooleanCrank => clutch::boolean_crank(inp.crank_speed + hc, fly + hf, reference),
             ClutchLogic::FuzzyCrank => {
-                self.crank_logic.eval(&[inp.crank_speed + hc - reference, fly + hf - reference])
+                let (c, f) = (inp.crank_speed + hc, fly + hf);
+                self.crank_logic.eval(&[c - reference, f - reference, f - c])
             }
             ClutchLogic::FuzzyKnee => {
-                let mut x = [0.0; 6];
+                let mut x = [0.0; 8];
                 x[clutch::FK_CRANK_ANGLE] = inp.crank_angle;
                 x[clutch::FK_FLYWHEEL] = fly;
                 x[clutch::FK_RIGHT_KNEE_SPEED] = inp.knee_speed[0].abs();
                 x[clutch::FK_RIGHT_ERROR] = tracking[0];
                 x[clutch::FK_LEFT_KNEE_SPEED] = inp.knee_speed[1].abs();
                 x[clutch::FK_LEFT_ERROR] = tracking[1];
+                x[clutch::FK_RIGHT_DIFFERENCE] = fly - inp.knee_speed[0].abs();
+                x[clutch::FK_LEFT_DIFFERENCE] = fly - inp.knee_speed[1].abs();
                 self.knee_logic.eval(&x)
             }
         };

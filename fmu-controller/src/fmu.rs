@@ -95,6 +95,8 @@ fmi2_export::fmu_variables! {
         38 knee_logic_right_centre: Real = 90.0 * DEG, unit = "rad", display = "deg", min = 0.0, max = TAU => clutch_sets.knee_right_centre;
         /// Take the cadence reference from the input cadence_reference_signal instead of the parameter
         39 cadence_reference_from_input: Boolean = false => cadence_reference_from_input;
+        /// Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set): 0 Off as printed, 1 decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)
+        40 clutch_rule_table: Integer = 1, min = 0.0, max = 1.0 => clutch_rule_table;
     }
     inputs -> Inputs {
         /// Crank angle (any value; wrapped internally). Right leg's own angle; left = +180 deg

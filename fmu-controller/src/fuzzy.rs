@@ -21,9 +21,9 @@ use serde::{Deserialize, Serialize};
 /// Most sets one variable may have.
 pub const MAX_SETS: usize = 8;
 /// Most inputs one system may have.
-pub const MAX_INPUTS: usize = 6;
+pub const MAX_INPUTS: usize = 8;
 /// Most rules one system may have.
-pub const MAX_RULES: usize = 64;
+pub const MAX_RULES: usize = 128;
 /// Resolution of the Mamdani output universe (points, both ends included).
 pub const UNIVERSE_POINTS: usize = 201;
 /// Antecedent marker: the rule does not look at this input.

@@ -16,7 +16,7 @@
 //! still computed from the posture. The force-drop indicator runs with both models.
 
 use crate::ferrarin::{Ferrarin, FerrarinParams};
-use crate::force_drop::{ForceDrop, ForceDropCoefficients};
+use crate::force_drop::{ForceDrop, ForceDropCoefficients, StimulusCount};
 use crate::geometry::{HipMomentArm, Joints};
 use crate::quadriceps::{Quadriceps, RienerParams};
 use fmi2_export::{Bind, Context, Model, Values, Variable};
@@ -128,6 +128,8 @@ fmi2_export::fmu_variables! {
         50 fd_p12: Real = 1.291e-8, min = -1e3, max = 1e3 => force_drop.p12;
         /// Upper bound of the internal integration step (the step is t_del / ceil(t_del / max_internal_step))
         51 max_internal_step: Real = 0.001, unit = "s", min = 1e-5, max = 0.01 => riener.max_internal_step;
+        /// What one stimulus (X of eq. 2.6) is: 0 a burst of consecutive steps with a pulse, 1 a stimulation phase (input stimulation_phase != 0) with a pulse
+        52 stimulus_count_mode: Integer = 0, min = 0.0, max = 1.0 => stimulus_count;
     }
     inputs -> MuscleInputs {
         /// Stimulation pulse width (clamped to [0, pulse_width_max])
@@ -140,6 +142,8 @@ fmi2_export::fmu_variables! {
         203 knee_speed: Real = 0.0, unit = "rad/s", display = "deg/s" => joints.knee_speed;
         /// Hip flexion speed
         204 hip_speed: Real = 0.0, unit = "rad/s", display = "deg/s" => joints.hip_speed;
+        /// The controller's stimulation phase of this leg (0 none; fes_controller right_phase / left_phase), for stimulus_count_mode = 1
+        205 stimulation_phase: Integer = 0, min = -1000.0, max = 1000.0 => stimulation_phase;
     }
     outputs {
         /// Active knee torque, positive extends the knee
@@ -240,6 +244,7 @@ pub struct MuscleParameters {
     pub rf_hip_moment_arm_model: HipMomentArmModel,
     pub rf_hip_moment_arm: f64,
     pub force_drop: ForceDropCoefficients,
+    pub stimulus_count: StimulusCount,
 }
 
 impl MuscleParameters {
@@ -257,6 +262,7 @@ impl MuscleParameters {
 pub struct MuscleInputs {
     pub pulse_width: f64,
     pub joints: Joints,
+    pub stimulation_phase: i32,
 }
 
 /// The `fes_muscle` model: all internal state for FMU state save/restore.
@@ -406,7 +412,7 @@ impl Model for MuscleFmu {
         self.pulse_width_max = p.pulse_width_max;
         self.ferrarin = Ferrarin::new(p.ferrarin);
         self.quad = Quadriceps::new(RienerParams { rf_hip: p.rf_hip(), ..p.riener })?;
-        self.force_drop = ForceDrop::new(p.force_drop);
+        self.force_drop = ForceDrop::new(p.force_drop).with_mode(p.stimulus_count);
         self.warned_negative = false;
         self.warned_above_max = false;
         let joints = Self::read_joints(values)?;
@@ -423,7 +429,7 @@ impl Model for MuscleFmu {
         }
         let d = self.saturate(values.real(vr::pulse_width), ctx)?;
         self.applied_pulse_width = d;
-        self.force_drop.sample(d);
+        self.force_drop.sample_in_phase(d, values.integer(vr::stimulation_phase) != 0);
         self.quad.set_joints(&joints);
         match self.model {
             MuscleModel::Ferrarin => self.ferrarin.advance(d, h),

@@ -8,9 +8,16 @@
 //! outside X in [1, 75] or Y in [200, 400] us it is an extrapolation, which
 //! [`ForceDrop::in_range`] flags.
 //!
-//! A stimulus is one burst: a run of consecutive samples (communication steps) with a pulse
-//! width > 0. `Y` is the mean over bursts of each burst's mean pulse width (each clinical
-//! stimulus had one pulse width), including the running burst.
+//! What a stimulus is ([`StimulusCount`], FMU parameter `stimulus_count_mode`):
+//! - `Bursts` (0): a run of consecutive samples (communication steps) with a pulse width > 0;
+//! - `PhaseEntries` (1, what the shipped scenarios use): one stimulation phase of the
+//!   controller (input `stimulation_phase` != 0) in which the leg received a pulse. In
+//!   cycling each push (or resist) phase is one stimulus, as each clinical stimulus of the
+//!   fit was; a push law whose output touches 0 inside a phase would otherwise count one
+//!   phase as several bursts (ch3.4 counted 34 bursts for 23 phase entries).
+//!
+//! `Y` is the mean over stimuli of each stimulus's mean pulse width over its samples with a
+//! pulse (each clinical stimulus had one pulse width), including the running stimulus.
 
 use serde::{Deserialize, Serialize};
 
@@ -61,10 +68,29 @@ impl ForceDropCoefficients {
     }
 }
 
-/// Burst counter and the indicator's inputs.
+/// What counts as one stimulus (X of eq. 2.6); see the module docs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StimulusCount {
+    #[default]
+    Bursts,
+    PhaseEntries,
+}
+
+impl fmi2_export::Bind<i32> for StimulusCount {
+    fn bind(v: i32) -> Result<Self, String> {
+        match v {
+            0 => Ok(StimulusCount::Bursts),
+            1 => Ok(StimulusCount::PhaseEntries),
+            _ => Err("allowed 0 (bursts of pulses), 1 (stimulation phase entries)".into()),
+        }
+    }
+}
+
+/// Stimulus counter and the indicator's inputs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ForceDrop {
     pub coefficients: ForceDropCoefficients,
+    pub mode: StimulusCount,
     /// Bursts started so far (X).
     pub bursts: u32,
     /// Sum of the mean pulse widths of the completed bursts.
@@ -72,6 +98,8 @@ pub struct ForceDrop {
     in_burst: bool,
     burst_sum: f64,
     burst_samples: u32,
+    /// PhaseEntries: inside a stimulation phase.
+    in_phase: bool,
 }
 
 impl ForceDrop {
@@ -79,7 +107,49 @@ impl ForceDrop {
         ForceDrop { coefficients, ..Default::default() }
     }
 
-    /// One sample of the applied pulse width (us).
+    /// Counting phase entries of the controller's stimulation phase instead of bursts.
+    pub fn with_mode(mut self, mode: StimulusCount) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// One sample of the applied pulse width (us) and whether the leg is in a stimulation
+    /// phase (used by [`StimulusCount::PhaseEntries`]).
+    #[inline]
+    pub fn sample_in_phase(&mut self, pulse_width: f64, in_phase: bool) {
+        if self.mode == StimulusCount::Bursts {
+            return self.sample(pulse_width);
+        }
+        if !in_phase {
+            self.end_burst();
+            self.in_phase = false;
+            return;
+        }
+        self.in_phase = true;
+        if pulse_width > 0.0 {
+            self.add_pulse(pulse_width);
+        }
+    }
+
+    fn add_pulse(&mut self, pulse_width: f64) {
+        if !self.in_burst {
+            self.in_burst = true;
+            self.bursts = self.bursts.saturating_add(1);
+            self.burst_sum = 0.0;
+            self.burst_samples = 0;
+        }
+        self.burst_sum += pulse_width;
+        self.burst_samples += 1;
+    }
+
+    fn end_burst(&mut self) {
+        if self.in_burst {
+            self.in_burst = false;
+            self.completed_sum += self.burst_sum / self.burst_samples as f64;
+        }
+    }
+
+    /// One sample of the applied pulse width (us), counting bursts.
     #[inline]
     pub fn sample(&mut self, pulse_width: f64) {
         if pulse_width > 0.0 {
@@ -150,6 +220,37 @@ mod tests {
         assert!((c.eval(1.0, 200.0) - (-0.059854)).abs() < 1e-5, "{}", c.eval(1.0, 200.0));
         assert!((c.eval(75.0, 300.0) - (-0.647158)).abs() < 1e-6, "{}", c.eval(75.0, 300.0));
         assert_eq!(c.eval(0.0, 0.0), 0.01435);
+    }
+
+    #[test]
+    fn phase_entries_count_one_stimulus_per_phase_with_a_pulse() {
+        let mut fd = ForceDrop::new(ForceDropCoefficients::default()).with_mode(StimulusCount::PhaseEntries);
+        // phase 1: pulses 200, 0, 300 (a gap inside the phase); phase 2: no pulse; phase 3: 400
+        let pattern = [
+            (0.0, false),
+            (200.0, true),
+            (0.0, true),
+            (300.0, true),
+            (0.0, false),
+            (0.0, true),
+            (0.0, true),
+            (0.0, false),
+            (400.0, true),
+            (400.0, true),
+        ];
+        let mut counts = Vec::new();
+        for &(p, ph) in &pattern {
+            fd.sample_in_phase(p, ph);
+            counts.push(fd.stimulus_count());
+        }
+        assert_eq!(counts, vec![0, 1, 1, 1, 1, 1, 1, 1, 2, 2]);
+        assert!((fd.mean_pulse_width() - (250.0 + 400.0) / 2.0).abs() < 1e-12);
+        // The same pulses counted as bursts: three stimuli.
+        let mut b = ForceDrop::new(ForceDropCoefficients::default());
+        for &(p, ph) in &pattern {
+            b.sample_in_phase(p, ph);
+        }
+        assert_eq!(b.stimulus_count(), 3);
     }
 
     #[test]

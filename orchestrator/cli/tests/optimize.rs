@@ -35,7 +35,7 @@ fn tiny(dir: &Path, alg: &str) -> std::path::PathBuf {
     let (obj, rf) = if alg == "ga" {
         ("[\"cadence_mse\"]", "[10.0]")
     } else {
-        ("[\"cadence_percentage_error\", \"mean_pulse_width_us\"]", "[200.0, 400.0]")
+        ("[\"thesis_percentage_error\", \"thesis_mean_pulse_width_us\"]", "[200.0, 400.0]")
     };
     let p = dir.join(format!("tiny-{alg}.toml"));
     std::fs::write(&p, TINY.replace("ALG", alg).replace("OBJ", obj).replace("REF", rf)).unwrap();
@@ -86,7 +86,7 @@ fn failed_evaluations_keep_their_message() {
     let p = d.path().join("reach.toml");
     std::fs::write(
         &p,
-        "base = \"example\"\nstop_time = 1.0\nmetrics_from_time = 0.5\n[optimize]\nalgorithm = \"ga\"\ngenerations = 2\npopulation = 6\nseed = 3\nobjectives = [\"mean_pulse_width_us\"]\n[optimize.variables]\n\"bike.crank_x\" = { from = 0.6, to = 0.95 }\n",
+        "base = \"example\"\nstop_time = 1.0\nmetrics_from_time = 0.5\n[optimize]\nalgorithm = \"ga\"\ngenerations = 2\npopulation = 6\nseed = 3\nobjectives = [\"thesis_mean_pulse_width_us\"]\n[optimize.variables]\n\"bike.crank_x\" = { from = 0.6, to = 0.95 }\n",
     )
     .unwrap();
     let out = d.path().join("out");
@@ -152,7 +152,7 @@ fn shipped_optimisations_have_the_thesis_variables_and_ranges() {
         if alg == "ga" {
             assert_eq!(metrics, ["cadence_mse"]);
         } else {
-            assert_eq!(metrics, ["cadence_percentage_error", "gross_efficiency_percent"]);
+            assert_eq!(metrics, ["thesis_percentage_error", "thesis_efficiency_percent"]);
             assert_eq!(o.objectives[1].apply(Some(8.17)).unwrap(), 100.0 / 8.17);
         }
         assert_eq!(e.base.stop_time, 10.0);

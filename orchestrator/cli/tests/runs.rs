@@ -271,7 +271,7 @@ fn cli_run_validate_list() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("example"), "{out:?}");
     let out = Command::new(bin).args(["validate", "example", "--fmu-dir", fmus.to_str().unwrap()]).output().unwrap();
     assert!(out.status.success(), "{out:?}");
-    assert!(String::from_utf8_lossy(&out.stdout).contains("22 connections"), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("24 connections"), "{out:?}");
     let o = d.path().join("o");
     let out = Command::new(bin)
         .args(["run", "example", "-q", "--monolithic", "--out", o.to_str().unwrap()])

@@ -455,24 +455,7 @@ pub struct Experiment {
 
 /// The scalar metric names a run's summary can hold (see [`fescycle::metrics`]); per-muscle
 /// values at the end are `final.<instance>.rf_fitness`, `.vs_fitness`, `.force_drop`.
-pub const METRIC_NAMES: &[&str] = &[
-    "mean_cadence_rpm",
-    "cadence_mse",
-    "cadence_rmse_rpm",
-    "cadence_percentage_error",
-    "knee_mse",
-    "knee_rmse",
-    "right_knee_mse",
-    "left_knee_mse",
-    "mean_pulse_width_us",
-    "stimulated_fraction",
-    "clutch_engaged_fraction",
-    "mean_flywheel_power_engaged_w",
-    "clutch_engagement_frequency_hz",
-    "mean_muscle_power_w",
-    "mean_metabolic_power_w",
-    "gross_efficiency_percent",
-];
+pub const METRIC_NAMES: &[&str] = fescycle::metrics::NAMES;
 
 /// The `final.*` variables per muscle instance.
 pub const FINAL_VARIABLES: &[&str] = &["rf_fitness", "vs_fitness", "force_drop"];
@@ -1235,7 +1218,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("test-experiment.toml:5: key `optimize.objectives[0]`: unknown metric \"cadence_msee\""), "{e}");
-        let e = parse("base = \"example\"\n[optimize]\nalgorithm = \"ga\"\ngenerations = 2\nobjectives = [\"cadence_mse\", \"mean_pulse_width_us\"]\n[optimize.variables]\n\"controller.favsf\" = { from = 0.1, to = 0.99 }\n")
+        let e = parse("base = \"example\"\n[optimize]\nalgorithm = \"ga\"\ngenerations = 2\nobjectives = [\"cadence_mse\", \"thesis_mean_pulse_width_us\"]\n[optimize.variables]\n\"controller.favsf\" = { from = 0.1, to = 0.99 }\n")
             .unwrap_err()
             .to_string();
         assert!(e.contains("exactly one objective"), "{e}");
@@ -1245,9 +1228,9 @@ mod tests {
 
     #[test]
     fn objectives_and_transforms() {
-        let x = parse("base = \"example\"\n[optimize]\nalgorithm = \"moga\"\ngenerations = 2\npopulation = 6\nobjectives = [\"cadence_percentage_error\", { metric = \"gross_efficiency_percent\", transform = \"1/x\", scale = 100 }]\n[optimize.variables]\n\"controller.push_start\" = { from = 0, to = 60, unit = \"deg\", label = \"K8\" }\n").unwrap();
+        let x = parse("base = \"example\"\n[optimize]\nalgorithm = \"moga\"\ngenerations = 2\npopulation = 6\nobjectives = [\"thesis_percentage_error\", { metric = \"thesis_efficiency_percent\", transform = \"1/x\", scale = 100 }]\n[optimize.variables]\n\"controller.push_start\" = { from = 0, to = 60, unit = \"deg\", label = \"K8\" }\n").unwrap();
         let Kind::Optimize(o) = x.kind else { panic!() };
-        assert_eq!(o.objectives[1].name, "100*1/gross_efficiency_percent");
+        assert_eq!(o.objectives[1].name, "100*1/thesis_efficiency_percent");
         assert_eq!(o.objectives[1].apply(Some(8.0)), Ok(12.5));
         assert!(o.objectives[1].apply(Some(0.0)).is_err());
         assert!(o.objectives[0].apply(None).is_err());

@@ -25,6 +25,7 @@ pub mod fit;
 pub mod inertia;
 pub mod optimize;
 pub mod reference;
+pub mod results;
 pub mod sweep;
 
 /// A rayon pool of `jobs` threads (default: the number of cores).

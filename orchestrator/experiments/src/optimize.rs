@@ -5,8 +5,8 @@
 //! The algorithms are [`fes_optim`]'s; this module supplies the batch callback: every
 //! population is evaluated in parallel on a rayon pool (each evaluation on its own
 //! [`fescycle::System`]), and each run's metrics are mapped to the objectives (all
-//! minimised; e.g. eq. 6.1 `cadence_mse`, eq. 6.3 `cadence_percentage_error`, eq. 6.4
-//! `1 / efficiency` as `{ metric = "gross_efficiency_percent", transform = "1/x", scale = 100 }`).
+//! minimised; e.g. eq. 6.1 `cadence_mse`, eq. 6.3 `thesis_percentage_error`, eq. 6.4
+//! `1 / efficiency` as `{ metric = "thesis_efficiency_percent", transform = "1/x", scale = 100 }`).
 //! A failed run (an FMU error) is a failed evaluation: `+inf` objectives (fes_optim's failure
 //! treatment) and its message in `evaluations.csv`.
 //!

@@ -93,7 +93,7 @@ fn ch4_5_2_at_5ms_stays_within_tolerance_of_0_5ms() {
     fine.set_parameter("bike", "max_internal_step", fescycle::scenario::ParamValue::Real(0.0005, None)).unwrap();
     let (a, b) = (metrics_of(&coarse), metrics_of(&fine));
     let rel = |k: &str| (num(&a, k) - num(&b, k)).abs() / num(&b, k).abs();
-    assert!(rel("mean_pulse_width_us") < 0.03, "mean PW {} vs {}", num(&a, "mean_pulse_width_us"), num(&b, "mean_pulse_width_us"));
+    assert!(rel("thesis_mean_pulse_width_us") < 0.03, "mean PW {} vs {}", num(&a, "thesis_mean_pulse_width_us"), num(&b, "thesis_mean_pulse_width_us"));
     assert!(rel("mean_cadence_rpm") < 0.02, "mean cadence {} vs {}", num(&a, "mean_cadence_rpm"), num(&b, "mean_cadence_rpm"));
     assert!(rel("cadence_rmse_rpm") < 0.10, "cadence RMSE {} vs {}", num(&a, "cadence_rmse_rpm"), num(&b, "cadence_rmse_rpm"));
     assert!(
@@ -111,7 +111,7 @@ fn ch4_5_2_at_5ms_stays_within_tolerance_of_0_5ms() {
 fn chapter_4_trends_hold_flywheel_against_no_assistance() {
     let (i, ii) = (metrics_of(&shipped("ch4.5.1")), metrics_of(&shipped("ch4.5.2")));
     assert!(num(&ii, "cadence_rmse_rpm") < 0.85 * num(&i, "cadence_rmse_rpm"), "cadence error I {i:?} II {ii:?}");
-    assert!(num(&ii, "mean_pulse_width_us") < 0.97 * num(&i, "mean_pulse_width_us"), "mean PW I {i:?} II {ii:?}");
+    assert!(num(&ii, "thesis_mean_pulse_width_us") < 0.97 * num(&i, "thesis_mean_pulse_width_us"), "mean PW I {i:?} II {ii:?}");
     assert!(num(&ii, "stimulated_fraction") < 0.8 * num(&i, "stimulated_fraction"), "stimulated fraction");
     let fd = |m: &Map<String, Value>| num(m["final"].as_object().unwrap(), "muscle_right.force_drop");
     let fit = |m: &Map<String, Value>| num(m["final"].as_object().unwrap(), "muscle_right.vs_fitness");
