@@ -6,6 +6,7 @@
 //!   table;
 //! - `ref-results`: regenerate each FMU's reference result beside its modelDescription;
 //! - `digests`: record the SHA-256 of every shipped scenario's results.csv;
+//! - `results`: regenerate the README's results tables (`fescycle results --write README.md`);
 //! - `test`: the whole test suite (what `.ci/run` and the README run);
 //! - `run`: the main job: package the FMUs if needed, then `fescycle run` a scenario
 //!   (default: the chapter 4.5.2 flywheel cadence control).
@@ -62,6 +63,14 @@ enum Command {
     /// results.csv in orchestrator/scenarios/results.sha256 (the test suite checks the
     /// results against it byte for byte).
     Digests,
+    /// Regenerate the README's results tables: package the FMUs, then `fescycle results
+    /// --write README.md` (every row of orchestrator/results.toml; `--scenarios-only` for the
+    /// scenario rows alone).
+    Results {
+        /// Further arguments for `fescycle results` (e.g. --scenarios-only, --jobs N).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        rest: Vec<String>,
+    },
     /// Run every test: package the FMUs, set up the Python venv (FMPy) and libclang for the
     /// `fmi` crate, then `cargo test --workspace` and the FMPy tests.
     Test {
@@ -120,6 +129,7 @@ fn main() -> ExitCode {
         }),
         Command::RefResults => reference::write_all(),
         Command::Digests => digests(),
+        Command::Results { rest } => results(&rest),
         Command::Test { no_python } => testsuite::run(!no_python),
         Command::Run { scenario, rest } => run_scenario(&scenario, &rest),
     };
@@ -137,14 +147,14 @@ pub fn fescycle_exe() -> PathBuf {
     target_dir().join("release").join(format!("fescycle{}", std::env::consts::EXE_SUFFIX))
 }
 
-/// `cargo xtask run`: package (which builds `fescycle` too), then `fescycle run` with the
-/// packaged FMUs.
-fn run_scenario(scenario: &str, rest: &[String]) -> Result<(), String> {
+/// Package the FMUs (which builds `fescycle` too), then run `fescycle <args> <rest>` with the
+/// packaged FMUs from the workspace root.
+fn package_and_run_fescycle(args: &[&str], rest: &[String]) -> Result<(), String> {
     let fmu_dir = target_dir().join("fmu");
     package::package(&fmu_dir)?;
     let status = std::process::Command::new(fescycle_exe())
         .current_dir(root())
-        .args(["run", scenario])
+        .args(args)
         .args(rest)
         .env("FES_FMU_DIR", &fmu_dir)
         .status()
@@ -152,8 +162,18 @@ fn run_scenario(scenario: &str, rest: &[String]) -> Result<(), String> {
     if status.success() {
         Ok(())
     } else {
-        Err(format!("fescycle run {scenario} failed"))
+        Err(format!("fescycle {} failed", args.join(" ")))
     }
+}
+
+/// `cargo xtask run`: `fescycle run SCENARIO`.
+fn run_scenario(scenario: &str, rest: &[String]) -> Result<(), String> {
+    package_and_run_fescycle(&["run", scenario], rest)
+}
+
+/// `cargo xtask results`: `fescycle results --write README.md`.
+fn results(rest: &[String]) -> Result<(), String> {
+    package_and_run_fescycle(&["results", "--write", "README.md"], rest)
 }
 
 /// `cargo xtask digests`.

@@ -6,7 +6,7 @@
 #![allow(rustdoc::invalid_html_tags)]
 
 use clap::{Parser, Subcommand};
-use fescycle_cli::commands::{bench, fit, inertia, optimize, reference, run, ssp, sweep};
+use fescycle_cli::commands::{bench, fit, inertia, optimize, reference, results, run, ssp, sweep};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -63,6 +63,10 @@ enum Command {
     /// Write a scenario as an SSP 1.0 archive (SystemStructure.ssd and the FMUs) for libcosim,
     /// FMPy, OMSimulator; `fescycle run|validate` read it back (also unpacked, or the .ssd).
     ExportSsp(ssp::Args),
+    /// Rerun the README's results (orchestrator/results.toml: every shipped scenario and
+    /// experiment it compares with the thesis) and print the tables, or `--write README.md`
+    /// to replace them between the README's `<!-- results:NAME -->` markers.
+    Results(results::Args),
 }
 
 fn main() -> ExitCode {
@@ -78,6 +82,7 @@ fn main() -> ExitCode {
         Command::Optimize(a) => optimize::main(a),
         Command::Inertia(a) => inertia::main(a),
         Command::Fit(a) => fit::main(a),
+        Command::Results(a) => results::main(a),
         Command::ExportSsp(a) => ssp::main(a),
     };
     match result {

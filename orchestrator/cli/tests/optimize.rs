@@ -154,7 +154,30 @@ fn shipped_optimisations_have_the_thesis_variables_and_ranges() {
         } else {
             assert_eq!(metrics, ["thesis_percentage_error", "thesis_efficiency_percent"]);
             assert_eq!(o.objectives[1].apply(Some(8.17)).unwrap(), 100.0 / 8.17);
+            // a stalled crank is infeasible, not "efficient"
+            assert_eq!(o.constraints.len(), 1, "{name}");
+            let c = &o.constraints[0];
+            assert!(c.check(Some(35.0)).is_ok() && c.check(Some(40.0)).is_ok());
+            let e = c.check(Some(2.5)).unwrap_err();
+            assert!(e.contains("infeasible: mean_cadence_rpm = 2.5 must be in [30, 40]"), "{e}");
+            assert!(c.check(Some(41.0)).is_err() && c.check(None).is_err() && c.check(Some(f64::NAN)).is_err());
         }
         assert_eq!(e.base.stop_time, 10.0);
+    }
+}
+
+#[test]
+fn constraints_with_unknown_metrics_or_no_bounds_are_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let head = "base = \"example\"\n[optimize]\nalgorithm = \"ga\"\ngenerations = 1\nobjectives = [\"cadence_mse\"]\n";
+    for (c, want) in [
+        ("[{ metric = \"mean_cadense_rpm\", min = 30.0 }]", "unknown metric \"mean_cadense_rpm\""),
+        ("[{ metric = \"mean_cadence_rpm\" }]", "a constraint needs a finite min, max or both"),
+        ("[{ metric = \"mean_cadence_rpm\", min = 40.0, max = 30.0 }]", "with min <= max"),
+    ] {
+        let f = d.path().join("c.toml");
+        std::fs::write(&f, format!("{head}constraints = {c}\n[optimize.variables]\n\"bike.gear_ratio\" = {{ from = 0.5, to = 1.0 }}\n")).unwrap();
+        let e = Experiment::from_file(&f).unwrap_err().to_string();
+        assert!(e.contains("c.toml:6") && e.contains("optimize.constraints[0]") && e.contains(want), "{e}");
     }
 }

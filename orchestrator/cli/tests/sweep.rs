@@ -201,3 +201,105 @@ fn gear_ratio_sweeps_draw_metrics_against_referred_inertia() {
     assert!(!out2.join("figures").join("mean_cadence_rpm_vs_referred_inertia.svg").exists());
     assert!(out2.join("figures").join("mean_cadence_rpm.svg").exists());
 }
+
+/// `[tune]`: every point runs its own optimisation, the table carries the tuned values, and
+/// the point's metrics are exactly those of a run with the tuned values (the best found);
+/// the tuned objective is the best of the point's evaluations.
+#[test]
+fn a_tuned_sweep_reports_each_point_at_its_own_optimum() {
+    use fescycle_experiments::sweep::{run_sweep, SweepOptions};
+    common::fmu_dir();
+    let d = tempfile::tempdir().unwrap();
+    let exp = d.path().join("tuned.toml");
+    std::fs::write(
+        &exp,
+        "base = \"ch4.5.1\"\nstop_time = 3.0\n[sweep.parameters]\n\"bike.crank_x\" = { values = [0.70, 0.75, 0.80] }\n\
+         [tune]\nalgorithm = \"ga\"\npopulation = 4\ngenerations = 2\nobjectives = [\"cadence_mse\"]\n\
+         [tune.variables]\n\"controller.k4_reference_pulse_width\" = { from = 60, to = 250 }\n\"controller.push_end\" = { from = 120, to = 160, unit = \"deg\" }\n",
+    )
+    .unwrap();
+    let e = Experiment::from_file(&exp).unwrap();
+    let b = BuildOptions { fmu_dir: common::fmu_dir(), monolithic: false, metrics: true };
+    let out = d.path().join("out");
+    let s = run_sweep(&e, &SweepOptions { out: out.clone(), jobs: Some(2), build: b.clone(), keep_runs: false }, None, &()).unwrap();
+    assert_eq!((s.ran, s.failed), (3, 1));
+    let mut r = csv::Reader::from_path(&s.table).unwrap();
+    let h: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap_or_else(|| panic!("no column {n} in {h:?}"));
+    let (k4, pe, obj, evals) =
+        (col("tuned controller.k4_reference_pulse_width"), col("tuned controller.push_end [deg]"), col("tuned cadence_mse"), col("tune_evaluations"));
+    let mse = col("cadence_mse");
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    let Kind::Sweep(spec) = &e.kind else { panic!() };
+    let tune = spec.tune.as_ref().unwrap();
+    for row in &rows {
+        assert_eq!(&row[evals], "8");
+        if &row[1] == "0.8" {
+            assert_eq!(&row[2], "failed");
+            assert!(row[3].contains("every one of the 8 tuning evaluations failed"), "{}", &row[3]);
+            continue;
+        }
+        let x: Vec<f64> = [k4, pe].iter().map(|&c| row[c].parse().unwrap()).collect();
+        assert!((60.0..=250.0).contains(&x[0]) && (120.0..=160.0).contains(&x[1]), "{x:?}");
+        // the point's metrics are a run at its tuned values
+        let mut settings = vec![fescycle_experiments::experiment::Setting {
+            instance: "bike".into(),
+            variable: "crank_x".into(),
+            value: fescycle::scenario::ParamValue::Real(row[1].parse().unwrap(), None),
+            at: Default::default(),
+        }];
+        settings.extend(tune.variables.iter().zip(&x).map(|(v, &x)| v.setting(x)));
+        let mut sys = fescycle::system::System::build(&e.scenario_for(&settings), &b).unwrap();
+        let o = fescycle::run::run_system(&mut sys, &fescycle::run::RunOptions { out_dir: d.path().join(format!("check{}", &row[0])), build: b.clone() }, None, &()).unwrap();
+        let m = o.summary.metrics["cadence_mse"].as_f64().unwrap();
+        let cell: f64 = row[mse].parse().unwrap();
+        assert!((m - cell).abs() <= 1e-9 * m.abs().max(1.0), "{m} vs {cell}");
+        assert_eq!(row[obj].parse::<f64>().unwrap(), cell);
+    }
+    // a tuned variable may not also be swept
+    std::fs::write(&exp, "base = \"ch4.5.1\"\n[sweep.parameters]\n\"controller.push_end\" = { values = [130.0] }\n[tune]\nalgorithm = \"ga\"\ngenerations = 1\nobjectives = [\"cadence_mse\"]\n[tune.variables]\n\"controller.push_end\" = { from = 120, to = 160 }\n").unwrap();
+    let err = Experiment::from_file(&exp).unwrap_err().to_string();
+    assert!(err.contains("tuned.toml") && err.contains("both swept and tuned"), "{err}");
+}
+
+/// Thesis 6.3.2: the shipped 1200 s sessions (with and without the flywheel, T_fat 18 s and
+/// 4 s) hold every 10 s mean cadence within 30-40 rpm, the muscles end fitter with the
+/// flywheel, and the sessions figure is drawn.
+#[test]
+fn the_long_sessions_hold_30_to_40_rpm() {
+    use fescycle_experiments::sweep::{run_sweep, window_means, SweepOptions};
+    let e = shipped("ch6.3-long");
+    assert_eq!(e.base.stop_time, 1200.0);
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("long");
+    let b = BuildOptions { fmu_dir: common::fmu_dir(), monolithic: false, metrics: true };
+    let s = run_sweep(&e, &SweepOptions { out: out.clone(), jobs: Some(2), build: b, keep_runs: true }, None, &()).unwrap();
+    assert_eq!((s.ran, s.failed), (4, 0));
+    let mut r = csv::Reader::from_path(&s.table).unwrap();
+    let h: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let mut fitness = std::collections::BTreeMap::new();
+    for row in r.records().map(|x| x.unwrap()) {
+        let w = window_means(&out.join("runs").join(&row[0]).join("results.csv"), 10.0, &["bike.crank_speed"]).unwrap();
+        assert_eq!(w.len(), 120);
+        for (t, m) in &w {
+            let rpm = m[0] * 30.0 / std::f64::consts::PI;
+            assert!((30.0..=40.0).contains(&rpm), "point {} (flywheel {}, T_fat {}): {rpm} rpm at {t} s", &row[0], &row[1], &row[4]);
+        }
+        fitness.insert((row[1].to_string(), row[4].to_string()), row[col("final.muscle_right.vs_fitness")].parse::<f64>().unwrap());
+    }
+    for tf in ["18", "4"] {
+        assert!(fitness[&("true".to_string(), tf.to_string())] > fitness[&("false".to_string(), tf.to_string())], "{fitness:?}");
+    }
+    let f = fescycle_cli::figures::experiments::sessions(
+        match &e.kind {
+            Kind::Sweep(s) => s,
+            _ => panic!(),
+        },
+        &s.table,
+        &out.join("runs"),
+        &out.join("figures"),
+    )
+    .unwrap();
+    assert!(f.iter().all(|p| p.is_file()) && f.len() == 2);
+}

@@ -69,6 +69,7 @@ struct Raw {
     parameters: Option<Ordered<S<String>, ParameterTable>>,
     sweep: Option<RawSweep>,
     optimize: Option<RawOptimize>,
+    tune: Option<RawOptimize>,
 }
 
 #[derive(Deserialize)]
@@ -102,6 +103,7 @@ struct RawOptimize {
     reference_point: Option<S<Vec<f64>>>,
     reuse_evaluations: Option<S<bool>>,
     choose_weights: Option<S<Vec<f64>>>,
+    constraints: Option<S<Vec<S<RawConstraint>>>>,
     ga: Option<RawGa>,
     moga: Option<RawGa>,
     nsga2: Option<RawNsga2>,
@@ -114,6 +116,14 @@ struct RawVariable {
     to: S<toml::Value>,
     unit: Option<S<String>>,
     label: Option<S<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConstraint {
+    metric: String,
+    min: Option<f64>,
+    max: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -280,6 +290,10 @@ pub struct SweepSpec {
     pub parameters: Vec<SweptParameter>,
     /// Number of zip groups (each a grid axis).
     pub groups: usize,
+    /// `[tune]`: an optimisation run at every point (its settings fixed) before the point's
+    /// metrics are taken from the best solution found (thesis 5.5: phases and gains tuned
+    /// per seat position).
+    pub tune: Option<OptimizeSpec>,
 }
 
 /// One point of a sweep: its index in the expansion and its settings (one per swept parameter,
@@ -391,6 +405,36 @@ impl Objective {
     }
 }
 
+/// A feasibility constraint of an optimisation: an evaluation whose `metric` lies outside
+/// `[min, max]` counts as failed (`+inf` objectives, "infeasible: ..." in `evaluations.csv`),
+/// e.g. a stalled crank (`mean_cadence_rpm` far below the reference), whose rocking would
+/// otherwise look efficient by the thesis's crank-power definition.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Constraint {
+    pub metric: String,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+impl Constraint {
+    /// `Err` with the reason when `x` violates the constraint.
+    pub fn check(&self, x: Option<f64>) -> std::result::Result<(), String> {
+        let Some(x) = x.filter(|x| x.is_finite()) else {
+            return Err(format!("infeasible: no finite {}", self.metric));
+        };
+        if self.min.is_some_and(|m| x < m) || self.max.is_some_and(|m| x > m) {
+            let bound = match (self.min, self.max) {
+                (Some(a), Some(b)) => format!("in [{a}, {b}]"),
+                (Some(a), None) => format!(">= {a}"),
+                (None, Some(b)) => format!("<= {b}"),
+                (None, None) => unreachable!("a constraint has a bound"),
+            };
+            return Err(format!("infeasible: {} = {} must be {bound}", self.metric, number_cell(x)));
+        }
+        Ok(())
+    }
+}
+
 /// An optimisation variable: `instance.variable` over [lower, upper] in `unit`.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct OptVariable {
@@ -433,6 +477,8 @@ pub struct OptimizeSpec {
     pub config: OptConfig,
     pub seed: u64,
     pub choose_weights: Option<Vec<f64>>,
+    /// Feasibility constraints on the run's metrics.
+    pub constraints: Vec<Constraint>,
 }
 
 /// What an experiment does.
@@ -653,8 +699,26 @@ impl Experiment {
                     "the experiment needs a [sweep] or an [optimize] table",
                 ))
             }
-            (Some(s), None) => Kind::Sweep(parse_sweep(&src, s, &check_instance)?),
-            (None, Some(o)) => Kind::Optimize(parse_optimize(&src, o, &base, &check_instance)?),
+            (Some(s), None) => {
+                let mut spec = parse_sweep(&src, s, &check_instance)?;
+                if let Some(t) = &raw.tune {
+                    let tune = parse_optimize(&src, "tune", t, &base, &check_instance)?;
+                    if tune.objectives.len() != 1 {
+                        return Err(src.err_table("tune", "tune.objectives", "[tune] takes one objective (the best solution is kept at each point)"));
+                    }
+                    if let Some(v) = tune.variables.iter().find(|v| spec.parameters.iter().any(|p| p.instance == v.instance && p.variable == v.variable)) {
+                        return Err(data_error(&v.at, format!("{} is both swept and tuned", v.name())));
+                    }
+                    spec.tune = Some(tune);
+                }
+                Kind::Sweep(spec)
+            }
+            (None, Some(o)) => {
+                if raw.tune.is_some() {
+                    return Err(src.err_table("tune", "tune", "[tune] belongs to a [sweep] (it tunes each point); an [optimize] experiment needs none"));
+                }
+                Kind::Optimize(parse_optimize(&src, "optimize", o, &base, &check_instance)?)
+            }
         };
         Ok(Experiment { path: path.to_path_buf(), name, description, base, kind })
     }
@@ -857,7 +921,7 @@ fn parse_sweep(src: &Source, s: &RawSweep, check_instance: &dyn Fn(&str, Locatio
         params.push(SweptParameter { instance, variable, unit, values, group, at: src.at(target, key) });
     }
     let groups = if zip_all { 1 } else { groups.len() };
-    let spec = SweepSpec { parameters: params, groups };
+    let spec = SweepSpec { parameters: params, groups, tune: None };
     let n = spec.point_count();
     if n > MAX_POINTS as f64 {
         return Err(src.err_table(
@@ -871,6 +935,7 @@ fn parse_sweep(src: &Source, s: &RawSweep, check_instance: &dyn Fn(&str, Locatio
 
 fn parse_optimize(
     src: &Source,
+    table: &str,
     r: &RawOptimize,
     base: &Scenario,
     check_instance: &dyn Fn(&str, Location) -> Result<()>,
@@ -882,9 +947,9 @@ fn parse_optimize(
         }
         Ok(v as usize)
     };
-    let generations = pos(&r.generations, "optimize.generations", 1)?;
+    let generations = pos(&r.generations, &format!("{table}.generations"), 1)?;
     let seed = match &r.seed {
-        Some(s) if *s.get_ref() < 0 => return Err(src.err(s, "optimize.seed", "seed must be >= 0")),
+        Some(s) if *s.get_ref() < 0 => return Err(src.err(s, &format!("{table}.seed"), "seed must be >= 0")),
         Some(s) => *s.get_ref() as u64,
         None => 1,
     };
@@ -892,7 +957,7 @@ fn parse_optimize(
     // variables
     let mut variables = Vec::new();
     for (target, v) in &r.variables.0 {
-        let key = format!("optimize.variables.\"{}\"", target.get_ref());
+        let key = format!("{table}.variables.\"{}\"", target.get_ref());
         let (instance, variable) = split_target(src, target, &key)?;
         check_instance(&instance, src.at(target, key.clone()))?;
         if variables.iter().any(|x: &OptVariable| x.instance == instance && x.variable == variable) {
@@ -919,13 +984,13 @@ fn parse_optimize(
         });
     }
     if variables.is_empty() {
-        return Err(src.err_table("optimize", "optimize.variables", "at least one variable is needed"));
+        return Err(src.err_table(table, format!("{table}.variables"), "at least one variable is needed"));
     }
 
     // objectives
     let mut objectives = Vec::new();
     for (i, ov) in r.objectives.get_ref().iter().enumerate() {
-        let key = format!("optimize.objectives[{i}]");
+        let key = format!("{table}.objectives[{i}]");
         let (metric_v, transform, scale, name) = match ov.get_ref() {
             toml::Value::String(s) => (s.trim().to_string(), Transform::Identity, 1.0, None),
             toml::Value::Table(t) => {
@@ -1000,20 +1065,20 @@ fn parse_optimize(
         objectives.push(Objective { name, metric: metric_v, transform, scale });
     }
     if objectives.is_empty() {
-        return Err(src.err(&r.objectives, "optimize.objectives", "at least one objective is needed"));
+        return Err(src.err(&r.objectives, format!("{table}.objectives"), "at least one objective is needed"));
     }
 
     // algorithm
-    let population = r.population.as_ref().map(|p| pos(p, "optimize.population", 2)).transpose()?;
+    let population = r.population.as_ref().map(|p| pos(p, &format!("{table}.population"), 2)).transpose()?;
     let alg_name = r.algorithm.get_ref().trim().to_lowercase();
-    let ga_settings = |g: Option<&RawGa>, table: &str| -> Result<GaConfig> {
+    let ga_settings = |g: Option<&RawGa>, sub: &str| -> Result<GaConfig> {
         let mut c = GaConfig::default();
         if let Some(p) = population {
             c.population = p;
         }
         if let Some(g) = g {
             if let Some(b) = &g.bits_per_variable {
-                c.bits_per_variable = pos(b, &format!("optimize.{table}.bits_per_variable"), 1)?;
+                c.bits_per_variable = pos(b, &format!("{table}.{sub}.bits_per_variable"), 1)?;
             }
             if let Some(x) = &g.crossover_probability {
                 c.crossover_probability = *x.get_ref();
@@ -1022,7 +1087,7 @@ fn parse_optimize(
                 c.mutation_probability = *x.get_ref();
             }
             if let Some(x) = &g.elitism {
-                c.elitism = pos(x, &format!("optimize.{table}.elitism"), 0)?;
+                c.elitism = pos(x, &format!("{table}.{sub}.elitism"), 0)?;
             }
             if let Some(s) = &g.selection {
                 c.selection = match s.get_ref().trim() {
@@ -1031,7 +1096,7 @@ fn parse_optimize(
                     other => {
                         return Err(src.err(
                             s,
-                            format!("optimize.{table}.selection"),
+                            format!("{table}.{sub}.selection"),
                             format!("unknown selection \"{other}\" (use \"roulette\" or \"sus\")"),
                         ))
                     }
@@ -1044,7 +1109,7 @@ fn parse_optimize(
                     other => {
                         return Err(src.err(
                             f,
-                            format!("optimize.{table}.fitness"),
+                            format!("{table}.{sub}.fitness"),
                             format!("unknown fitness \"{other}\" (use \"rank\" or \"inverse\")"),
                         ))
                     }
@@ -1056,9 +1121,9 @@ fn parse_optimize(
     let misplaced = |name: &str, present: bool| -> Result<()> {
         if present {
             return Err(src.err_table(
-                &format!("optimize.{name}"),
-                format!("optimize.{name}"),
-                format!("[optimize.{name}] settings do not apply to algorithm \"{alg_name}\""),
+                &format!("{table}.{name}"),
+                format!("{table}.{name}"),
+                format!("[{table}.{name}] settings do not apply to algorithm \"{alg_name}\""),
             ));
         }
         Ok(())
@@ -1100,7 +1165,7 @@ fn parse_optimize(
         other => {
             return Err(src.err(
                 &r.algorithm,
-                "optimize.algorithm",
+                format!("{table}.algorithm"),
                 format!("unknown algorithm \"{other}\" (use \"ga\", \"moga\" or \"nsga2\")"),
             ))
         }
@@ -1113,7 +1178,7 @@ fn parse_optimize(
         reference_point: r.reference_point.as_ref().map(|p| p.get_ref().clone()),
         reuse_evaluations: r.reuse_evaluations.as_ref().map(|b| *b.get_ref()).unwrap_or(false),
     };
-    config.validate().map_err(|e| src.err_table("optimize", "optimize", e))?;
+    config.validate().map_err(|e| src.err_table(table, table, e))?;
     let population = match &config.algorithm {
         OptAlgorithm::Ga(g) | OptAlgorithm::Moga(g) => g.population,
         OptAlgorithm::Nsga2(n) => n.population,
@@ -1121,8 +1186,8 @@ fn parse_optimize(
     let evaluations = population as f64 * generations as f64;
     if population > MAX_POPULATION || generations > MAX_GENERATIONS || evaluations > MAX_EVALUATIONS as f64 {
         return Err(src.err_table(
-            "optimize",
-            "optimize",
+            table,
+            table,
             format!(
                 "population {population} x {generations} generations = {} evaluations: at most {MAX_POPULATION} per population, {MAX_GENERATIONS} generations and {MAX_EVALUATIONS} evaluations",
                 Num(evaluations)
@@ -1134,12 +1199,28 @@ fn parse_optimize(
         if w.len() != objectives.len() || w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
             return Err(src.err(
                 r.choose_weights.as_ref().expect("some"),
-                "optimize.choose_weights",
+                format!("{table}.choose_weights"),
                 format!("needs {} finite weights >= 0", objectives.len()),
             ));
         }
     }
-    Ok(OptimizeSpec { variables, objectives, config, seed, choose_weights })
+    let mut constraints = Vec::new();
+    if let Some(cs) = &r.constraints {
+        let known = metric_columns(base);
+        for (i, c) in cs.get_ref().iter().enumerate() {
+            let key = format!("{table}.constraints[{i}]");
+            let cr = c.get_ref();
+            if !known.contains(&cr.metric) {
+                return Err(src.err(c, &key, format!("unknown metric \"{}\"; the metrics are: {}", cr.metric, known.join(", "))));
+            }
+            let finite = |x: Option<f64>| x.is_none_or(f64::is_finite);
+            if (cr.min.is_none() && cr.max.is_none()) || !finite(cr.min) || !finite(cr.max) || matches!((cr.min, cr.max), (Some(a), Some(b)) if a > b) {
+                return Err(src.err(c, &key, "a constraint needs a finite min, max or both, with min <= max"));
+            }
+            constraints.push(Constraint { metric: cr.metric.clone(), min: cr.min, max: cr.max });
+        }
+    }
+    Ok(OptimizeSpec { variables, objectives, config, seed, choose_weights, constraints })
 }
 
 #[cfg(test)]

@@ -141,9 +141,12 @@ fn write_history(path: &Path, run: &Run) -> Result<()> {
 }
 
 /// The objectives of one outcome.
-fn objectives_of(spec: &OptimizeSpec, o: &Outcome) -> std::result::Result<Vec<f64>, String> {
+pub(crate) fn objectives_of(spec: &OptimizeSpec, o: &Outcome) -> std::result::Result<Vec<f64>, String> {
     if let Some(e) = &o.error {
         return Err(e.clone());
+    }
+    for c in &spec.constraints {
+        c.check(o.metrics.get(&c.metric).copied())?;
     }
     spec.objectives.iter().map(|ob| ob.apply(o.metrics.get(&ob.metric).copied())).collect()
 }
@@ -395,6 +398,7 @@ fn write_result(exp: &Experiment, spec: &OptimizeSpec, run: &Run, ev: &Evaluator
         "failed_evaluations": run.evaluated().iter().filter(|e| e.error.is_some()).count(),
         "variables": spec.variables,
         "objectives": spec.objectives,
+        "constraints": spec.constraints,
         "chosen": chosen.as_ref().map(|c| point_json(spec, c)),
         "chosen_rule": match run.config().algorithm {
             fes_optim::Algorithm::Ga(_) => "the best point evaluated (first on ties)",

@@ -11,7 +11,8 @@
 //!
 //! - scenarios: `{metric:N}` a summary metric (`final.<instance>.<variable>` too);
 //!   `{pct:metric:other:N}` the percent change of `metric` against scenario row `other`;
-//!   `{radps:metric:N}` an rpm metric in rad/s;
+//!   `{radps:metric:N}` an rpm metric in rad/s; `{ms:metric:N}` a time metric in ms;
+//!   `{of:other:metric:N}` a metric of scenario row `other`;
 //! - sweeps (the rows of `sweep.csv`): `{min:metric:N}`, `{max:metric:N}`,
 //!   `{argmin:metric:column:N}` (the column's value at the row minimising the metric),
 //!   `{argmax:metric:column:N}`, `{at:metric:column=value&...:N}` (the row matching every
@@ -67,6 +68,10 @@ pub struct ExperimentRow {
     /// Keep each sweep point's results (for `wmin`, `wmax`, `last`).
     #[serde(default)]
     pub keep_runs: bool,
+    /// Figures of the experiment (files in its `figures/`) the README shows: `fescycle
+    /// results --write` copies them to `docs/results/<experiment>/`.
+    #[serde(default)]
+    pub figures: Vec<String>,
 }
 
 /// The spec file shipped with the repository.
@@ -175,6 +180,9 @@ fn get(m: &BTreeMap<String, f64>, k: &str) -> std::result::Result<f64, String> {
 pub fn scenario_rows(spec: &Spec, opts: &Options) -> Result<Vec<Rendered>> {
     let mut runs = Vec::new();
     for r in &spec.scenarios {
+        if spec.scenarios.iter().filter(|x| x.scenario == r.scenario).count() > 1 {
+            return Err(fail(&r.scenario, "the scenario has more than one row".into()));
+        }
         let path = fescycle::paths::find_scenario(&r.scenario)?;
         let scenario = fescycle::ssp::load(&path)?;
         let started = Instant::now();
@@ -192,6 +200,8 @@ pub fn scenario_rows(spec: &Spec, opts: &Options) -> Result<Vec<Rendered>> {
                     100.0 * (get(m, metric)? / get(o, metric)? - 1.0)
                 }
                 ["radps", metric] => get(m, metric)? * std::f64::consts::PI / 30.0,
+                ["ms", metric] => get(m, metric)? * 1e3,
+                ["of", other, metric] => get(by_name.get(other).ok_or_else(|| format!("no scenario row '{other}'"))?, metric)?,
                 [metric] => get(m, metric)?,
                 _ => return Err("unknown placeholder".into()),
             }))
@@ -250,23 +260,19 @@ fn extreme<'a>(rows: &'a [BTreeMap<String, String>], metric: &str, min: bool) ->
 
 /// Lowest and highest 10 s mean cadence (rpm) of a kept run.
 fn window_means(run_dir: &Path) -> std::result::Result<(f64, f64), String> {
-    let rows = read_rows(&run_dir.join("results.csv")).map_err(|e| e.to_string())?;
-    let mut sums: BTreeMap<i64, (f64, u64)> = BTreeMap::new();
-    for r in &rows {
-        let (t, w) = (num(r, "time")?, num(r, "bike.crank_speed")?);
-        let e = sums.entry((t / 10.0 - 1e-9).floor() as i64).or_insert((0.0, 0));
-        e.0 += w * 30.0 / std::f64::consts::PI;
-        e.1 += 1;
+    let w = crate::sweep::window_means(&run_dir.join("results.csv"), 10.0, &["bike.crank_speed"]).map_err(|e| e.to_string())?;
+    let rpm = w.iter().map(|(_, m)| m[0] * 30.0 / std::f64::consts::PI);
+    let (lo, hi) = rpm.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    if w.is_empty() {
+        return Err(format!("{}: no whole 10 s window", run_dir.display()));
     }
-    // Whole windows only (the sample at t = 0 belongs to none).
-    let means: Vec<f64> = sums.iter().filter(|(k, (_, n))| **k >= 0 && *n > 1).map(|(_, (s, n))| s / *n as f64).collect();
-    let lo = means.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = means.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Ok((lo, hi))
 }
 
-/// Run every experiment row and render it.
-pub fn experiment_rows(spec: &Spec, opts: &Options) -> Result<Vec<Rendered>> {
+/// Run every experiment row and render it; `after` is called with each finished experiment
+/// and its output directory, with the run of an optimisation (the command line draws the
+/// figures there).
+pub fn experiment_rows(spec: &Spec, opts: &Options, after: &dyn Fn(&Experiment, &Path, Option<&fes_optim::Run>) -> Result<()>) -> Result<Vec<Rendered>> {
     let mut rendered = Vec::new();
     for r in &spec.experiments {
         let path = find_experiment(&r.experiment)?;
@@ -280,8 +286,9 @@ pub fn experiment_rows(spec: &Spec, opts: &Options) -> Result<Vec<Rendered>> {
             Kind::Sweep(_) => {
                 let so = SweepOptions { out: out.clone(), jobs: opts.jobs, build: opts.build.clone(), keep_runs: r.keep_runs };
                 let s = run_sweep(&exp, &so, None, &())?;
+                after(&exp, &out, None)?;
                 let rows = read_rows(&s.table)?;
-                let done: Vec<BTreeMap<String, String>> = rows.iter().filter(|x| x.get("status").is_some_and(|s| s == "ok")).cloned().collect();
+                let done: Vec<BTreeMap<String, String>> = rows.iter().filter(|x| x.get("status").is_some_and(|s| s == "completed")).cloned().collect();
                 fill(&r.experiment, &r.ours, &mut |p: &[&str]| {
                     Ok(match p {
                         ["min", m] => Value::Number(extreme(&done, m, true)?.0),
@@ -308,6 +315,7 @@ pub fn experiment_rows(spec: &Spec, opts: &Options) -> Result<Vec<Rendered>> {
             Kind::Optimize(_) => {
                 let oo = OptimizeOptions { out: out.clone(), jobs: opts.jobs, build: opts.build.clone(), resume: false, generations: None, stop_after: None };
                 let s = optimize(&exp, &oo, None, &())?;
+                after(&exp, &out, Some(&s.run))?;
                 let file = s.result_file.ok_or_else(|| fail(&r.experiment, "the optimisation wrote no result".into()))?;
                 let text = std::fs::read_to_string(&file).map_err(|e| Error::io(&file, "read the result", e))?;
                 let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| fail(&r.experiment, e.to_string()))?;

@@ -19,7 +19,7 @@
 //! The command line draws the figures from the table when the sweep is done.
 
 use crate::eval::{Evaluator, Outcome, Worker};
-use crate::experiment::{self, number_cell, Experiment, Kind, Point, SweepSpec};
+use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Point, Setting, SweepSpec};
 use fescycle::progress::Progress;
 use fescycle::system::BuildOptions;
 use fescycle::{Error, Result};
@@ -67,6 +67,12 @@ pub fn header(exp: &Experiment, spec: &SweepSpec) -> Vec<String> {
     h.extend(spec.parameters.iter().map(|p| p.column()));
     h.extend(["status", "error", "wall_time_s"].map(String::from));
     h.extend(experiment::metric_columns(&exp.base));
+    if let Some(tune) = &spec.tune {
+        h.extend(tune.variables.iter().map(|v| format!("tuned {}", v.column())));
+        h.push(format!("tuned {}", tune.objectives[0].name));
+        h.push("tune_evaluations".into());
+        h.push("tune_failed_evaluations".into());
+    }
     h
 }
 
@@ -128,7 +134,7 @@ fn read_done(table: &Path, header: &[String], nparams: usize) -> Result<HashSet<
     Ok(done)
 }
 
-fn row(point: &Point, o: &Outcome, metric_cols: &[String]) -> Vec<String> {
+fn row(point: &Point, o: &Outcome, metric_cols: &[String], tuned: Option<&Tuned>) -> Vec<String> {
     let mut r = vec![point.index.to_string()];
     r.extend(point.cells());
     r.push(o.status().to_string());
@@ -137,7 +143,92 @@ fn row(point: &Point, o: &Outcome, metric_cols: &[String]) -> Vec<String> {
     for m in metric_cols {
         r.push(o.metrics.get(m).map(|x| number_cell(*x)).unwrap_or_default());
     }
+    if let Some(t) = tuned {
+        r.extend(t.x.iter().map(|x| number_cell(*x)));
+        r.push(t.objective.map(number_cell).unwrap_or_default());
+        r.push(t.evaluations.to_string());
+        r.push(t.failed.to_string());
+    }
     r
+}
+
+/// What the per-point tuning ([`SweepSpec::tune`]) found.
+#[derive(Clone, Debug, Default)]
+pub struct Tuned {
+    /// The best variables (empty cells when every evaluation failed).
+    pub x: Vec<f64>,
+    /// Its objective.
+    pub objective: Option<f64>,
+    pub evaluations: usize,
+    pub failed: usize,
+}
+
+/// Tune one point: the `[tune]` optimisation over its variables with the point's settings
+/// fixed, evaluated one after the other on `worker` (points run in parallel, so each point's
+/// optimisation is serial), then the best solution run once more by `ev` (which keeps its run
+/// when asked) for the point's metrics. The search is seeded like a stand-alone optimisation
+/// (the same seed at every point), so a point's result does not depend on the others.
+fn tune_point(
+    ev: &Evaluator,
+    inner: &Evaluator,
+    worker: &mut Worker,
+    tune: &OptimizeSpec,
+    point: &Point,
+    stop: Option<&AtomicBool>,
+) -> (Outcome, Tuned) {
+    let t0 = Instant::now();
+    let settings_for = |x: &[f64]| -> Vec<Setting> {
+        let mut s = point.settings.clone();
+        s.extend(tune.variables.iter().zip(x).map(|(v, &x)| v.setting(x)));
+        s
+    };
+    let mut tuned = Tuned::default();
+    let mut run = match fes_optim::Run::new(tune.config.clone(), tune.seed) {
+        Ok(r) => r,
+        Err(e) => return (Outcome { error: Some(e.to_string()), ..Outcome::default() }, tuned),
+    };
+    let mut interrupted = false;
+    while !run.is_finished() {
+        let mut eval = |xs: &[Vec<f64>]| -> Vec<std::result::Result<Vec<f64>, String>> {
+            let mut out = Vec::with_capacity(xs.len());
+            for x in xs {
+                if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                    interrupted = true;
+                    return Vec::new();
+                }
+                let o = inner.evaluate(worker, "", &settings_for(x));
+                if o.interrupted {
+                    interrupted = true;
+                    return Vec::new();
+                }
+                out.push(crate::optimize::objectives_of(tune, &o));
+            }
+            out
+        };
+        if let Err(e) = run.step(&mut eval) {
+            if interrupted {
+                return (Outcome { interrupted: true, ..Outcome::default() }, tuned);
+            }
+            return (Outcome { error: Some(format!("tuning: {e}")), ..Outcome::default() }, tuned);
+        }
+    }
+    tuned.evaluations = run.evaluated().len();
+    tuned.failed = run.evaluated().iter().filter(|e| e.error.is_some()).count();
+    let best = run.choose(None).filter(|b| b.objectives.iter().all(|x| x.is_finite()));
+    let mut o = match &best {
+        Some(b) => {
+            tuned.x = b.x.clone();
+            tuned.objective = b.objectives.first().copied();
+            ev.evaluate(worker, &point.index.to_string(), &settings_for(&b.x))
+        }
+        None => {
+            let first = run.evaluated().iter().find_map(|e| e.error.clone()).unwrap_or_default();
+            tuned.x = vec![f64::NAN; tune.variables.len()];
+            Outcome { error: Some(format!("every one of the {} tuning evaluations failed; the first: {first}", tuned.evaluations)), ..Outcome::default() }
+        }
+    };
+    o.wall_time_s = t0.elapsed().as_secs_f64();
+    (o, tuned)
 }
 
 /// Run (or resume) a sweep, streaming `<out>/sweep.csv`; `progress` counts points.
@@ -194,8 +285,9 @@ pub fn run_sweep(
     progress.start(todo.len() as u64, 0);
     let keep_runs = opts.keep_runs.then(|| opts.out.join("runs"));
     let ev = Evaluator { experiment: exp, build: opts.build.clone(), keep_runs, stop };
+    let inner = Evaluator { experiment: exp, build: opts.build.clone(), keep_runs: None, stop };
     let pool = crate::pool(opts.jobs)?;
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome, Option<Tuned>)>();
     let mut ran = 0;
     let mut failed = 0;
     let mut interrupted = false;
@@ -204,6 +296,7 @@ pub fn run_sweep(
     std::thread::scope(|s| {
         let todo = &todo;
         let ev = &ev;
+        let inner = &inner;
         s.spawn(move || {
             pool.install(|| {
                 todo.par_iter().enumerate().for_each_init(
@@ -212,14 +305,20 @@ pub fn run_sweep(
                         if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
                             return;
                         }
-                        let o = ev.evaluate(worker, &p.index.to_string(), &p.settings);
-                        let _ = tx.send((k, o));
+                        let (o, tuned) = match &spec.tune {
+                            Some(tune) => {
+                                let (o, t) = tune_point(ev, inner, worker, tune, p, stop);
+                                (o, Some(t))
+                            }
+                            None => (ev.evaluate(worker, &p.index.to_string(), &p.settings), None),
+                        };
+                        let _ = tx.send((k, o, tuned));
                     },
                 )
             });
             drop(tx);
         });
-        for (k, o) in rx {
+        for (k, o, tuned) in rx {
             if o.interrupted {
                 interrupted = true;
                 continue;
@@ -234,7 +333,7 @@ pub fn run_sweep(
                 failed += 1;
             }
             write_result = w
-                .write_record(row(p, &o, &metric_cols))
+                .write_record(row(p, &o, &metric_cols, tuned.as_ref()))
                 .map_err(csv_err)
                 .and_then(|_| w.flush().map_err(|e| Error::io(&table, "write the sweep table", e)));
             progress.set(ran as u64, &PointStatus(p, &o));
@@ -267,3 +366,43 @@ impl std::fmt::Display for PointStatus<'_> {
     }
 }
 
+
+/// Means over consecutive windows of `window` seconds of a kept run (`results.csv`, with a
+/// `time` column first): per whole window `[k w, (k + 1) w)` its mid time and the mean of each
+/// named column (NaN for a column the file does not have). The sample at t = 0 belongs to no
+/// window; a last partial window is kept only when it holds more than one sample. Used for
+/// long sessions (thesis 6.3: cadence "within 30-40 rpm" over 1200 s, read as 10 s means).
+pub fn window_means(csv_path: &Path, window: f64, columns: &[&str]) -> Result<Vec<(f64, Vec<f64>)>> {
+    let bad = |e: csv::Error| Error::Data { message: format!("{}: {e}", csv_path.display()) };
+    let mut rdr = csv::Reader::from_path(csv_path).map_err(bad)?;
+    let headers = rdr.headers().map_err(bad)?.clone();
+    let idx: Vec<Option<usize>> = columns.iter().map(|c| headers.iter().position(|h| h == *c)).collect();
+    let mut out: Vec<(f64, Vec<f64>)> = Vec::new();
+    let (mut current, mut n, mut sums) = (i64::MIN, 0u64, vec![0.0; columns.len()]);
+    let flush = |k: i64, n: u64, sums: &[f64], out: &mut Vec<(f64, Vec<f64>)>| {
+        if k >= 0 && n > 1 {
+            out.push(((k as f64 + 0.5) * window, sums.iter().zip(&idx).map(|(s, i)| if i.is_some() { s / n as f64 } else { f64::NAN }).collect()));
+        }
+    };
+    let mut rec = csv::StringRecord::new();
+    while rdr.read_record(&mut rec).map_err(bad)? {
+        let t: f64 = rec.get(0).and_then(|s| s.parse().ok()).unwrap_or(f64::NAN);
+        if !(t > 0.0) {
+            continue;
+        }
+        let k = (t / window - 1e-9).floor() as i64;
+        if k != current {
+            flush(current, n, &sums, &mut out);
+            (current, n) = (k, 0);
+            sums.iter_mut().for_each(|s| *s = 0.0);
+        }
+        n += 1;
+        for (s, i) in sums.iter_mut().zip(&idx) {
+            if let Some(i) = i {
+                *s += rec.get(*i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
+            }
+        }
+    }
+    flush(current, n, &sums, &mut out);
+    Ok(out)
+}

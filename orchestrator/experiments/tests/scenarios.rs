@@ -34,7 +34,18 @@ fn num(m: &Map<String, Value>, key: &str) -> f64 {
     m.get(key).and_then(Value::as_f64).unwrap_or_else(|| panic!("metric {key} missing in {m:?}"))
 }
 
-const SHIPPED: &[&str] = &["ch3.3", "ch3.4", "ch3.5-I", "ch3.5-II", "ch4.5.1", "ch4.5.2", "ch4.5.2-dwell", "example"];
+const SHIPPED: &[&str] = &[
+    "ch3.3",
+    "ch3.4",
+    "ch3.5-I",
+    "ch3.5-II",
+    "ch4.5.1",
+    "ch4.5.2",
+    "ch4.5.2-dwell",
+    "ch6.2-ga11-thesis",
+    "ch6.3-moga-thesis",
+    "example",
+];
 
 #[test]
 fn every_shipped_scenario_builds_and_initialises() {
@@ -145,4 +156,43 @@ fn chapter_3_tracking_and_force_drop() {
     }
     let fd = |m: &Map<String, Value>| num(m["final"].as_object().unwrap(), "muscle_right.force_drop");
     assert!(fd(&fly) > fd(&flc), "force drop without assistance {} with the flywheel {}", fd(&flc), fd(&fly));
+}
+
+/// The electromagnetic clutch (fes_bike's default, issue #12): in every shipped scenario with
+/// a flywheel no engagement is shorter than the clutch's own response, the shortest interval
+/// its coil allows once pulled in (`tau_off ln(pull-in / drop-out)` = 20.8 ms with the
+/// defaults, so 25 ms at a 5 ms step); ch4.5.2's engagement rate and cadence error are within
+/// 2x of the thesis's 6.25 Hz and 3.63 rpm (0.38 rad/s); the thesis's printed optima run
+/// 20 s without stalling (every 1 s mean above 25 rpm) and the chapter 4 summaries carry both
+/// definitions of pulse width and efficiency.
+#[test]
+fn the_clutch_engages_no_shorter_than_it_can_and_the_thesis_optima_run() {
+    let min_engagement = 0.03 * (0.5f64 / 0.25).ln();
+    for name in SHIPPED {
+        let s = shipped(name);
+        let m = metrics_of(&s);
+        let hz = num(&m, "clutch_engagement_frequency_hz");
+        if hz == 0.0 {
+            continue;
+        }
+        let shortest = num(&m, "clutch_shortest_engagement_s");
+        assert!(shortest >= min_engagement, "{name}: an engagement of {shortest} s, shorter than the clutch's {min_engagement} s");
+        assert!(num(&m, "clutch_engagements_per_revolution") > 0.0, "{name}");
+    }
+    let ii = metrics_of(&shipped("ch4.5.2"));
+    let (hz, rmse) = (num(&ii, "clutch_engagement_frequency_hz"), num(&ii, "cadence_rmse_rpm"));
+    assert!((6.25 / 2.0..=12.5).contains(&hz), "ch4.5.2 engagement {hz} Hz (thesis 6.25 Hz)");
+    assert!((3.63 / 2.0..=7.26).contains(&rmse), "ch4.5.2 RMSE {rmse} rpm (thesis 3.63 rpm)");
+    for key in ["thesis_mean_pulse_width_us", "mean_pulse_width_stimulated_us", "thesis_efficiency_percent", "muscle_efficiency_percent"] {
+        assert!(num(&ii, key).is_finite() && num(&ii, key) > 0.0, "{key}");
+    }
+    for name in ["ch6.2-ga11-thesis", "ch6.3-moga-thesis"] {
+        let mem = run_memory(&shipped(name), false);
+        let w = mem.columns.iter().position(|c| c.name == "bike.crank_speed").unwrap();
+        for k in 0..20 {
+            let window: Vec<f64> = mem.times.iter().zip(&mem.rows).filter(|(tt, _)| **tt > k as f64 && **tt <= k as f64 + 1.0).map(|(_, r)| r[w]).collect();
+            let mean_rpm = window.iter().sum::<f64>() / window.len() as f64 * 30.0 / std::f64::consts::PI;
+            assert!(mean_rpm > 25.0, "{name}: 1 s mean cadence {mean_rpm} rpm in [{k}, {}] s", k + 1);
+        }
+    }
 }

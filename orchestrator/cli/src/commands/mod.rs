@@ -7,6 +7,7 @@ pub mod fit;
 pub mod inertia;
 pub mod optimize;
 pub mod reference;
+pub mod results;
 pub mod run;
 pub mod ssp;
 pub mod sweep;

@@ -38,7 +38,11 @@ pub fn main(args: Args) -> Result<()> {
     let figures = if summary.interrupted {
         Vec::new()
     } else {
-        crate::figures::experiments::sweep(&exp, spec, &summary.table, &opts.out.join("figures"))?
+        let mut f = crate::figures::experiments::sweep(&exp, spec, &summary.table, &opts.out.join("figures"))?;
+        if args.keep_runs {
+            f.extend(crate::figures::experiments::sessions(spec, &summary.table, &opts.out.join("runs"), &opts.out.join("figures"))?);
+        }
+        f
     };
     if !c.quiet {
         eprintln!(
@@ -82,6 +86,20 @@ fn dry_run(exp: &Experiment, spec: &SweepSpec, points: &[Point], build: &BuildOp
         println!("  {} : {} values (group {}): {}", p.column(), p.values.len(), p.group, shown.trim_end());
     }
     println!("  {} points", points.len());
+    if let Some(tune) = &spec.tune {
+        let names: Vec<String> = tune.variables.iter().map(|v| v.column()).collect();
+        let (alg, pop) = match &tune.config.algorithm {
+            fes_optim::Algorithm::Ga(g) => ("GA", g.population),
+            fes_optim::Algorithm::Moga(g) => ("MOGA", g.population),
+            fes_optim::Algorithm::Nsga2(n) => ("NSGA-II", n.population),
+        };
+        println!(
+            "  each point tuned first: {alg}, population {pop} x {} generations, minimising {}, over {}",
+            tune.config.generations,
+            tune.objectives[0].name,
+            names.join(", ")
+        );
+    }
     let sets: Vec<_> = points.iter().map(|p| p.settings.clone()).collect();
     let n = exp.validate(build, &sets)?;
     println!("  OK: {n} systems built (every point's parameters resolved against the models); nothing run");

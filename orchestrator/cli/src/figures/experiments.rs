@@ -290,3 +290,57 @@ pub fn force_drop_fit(fit: &Fit, points: &[Point], path: &Path) -> Result<()> {
     };
     render().map_err(tool)
 }
+
+/// The sessions of a sweep whose runs were kept (`--keep-runs`; thesis Figs. 6.14-6.17): the
+/// 10 s mean cadence with the thesis's 30-40 rpm band (dashed), and the mean vasti fitness of
+/// both legs, over each completed point's session, one line per point named by the first
+/// parameter of each zip group. Written to `<dir>/sessions.svg|png`.
+pub fn sessions(spec: &SweepSpec, table: &Path, runs: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
+    use super::{Chart, Panel, Series};
+    let mut rdr = csv::Reader::from_path(table)
+        .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
+    let rows: Vec<csv::StringRecord> = rdr.records().filter_map(|r| r.ok()).collect();
+    let np = spec.parameters.len();
+    // the first parameter of each group names a line
+    let namers: Vec<usize> = (0..np).filter(|&k| spec.parameters[..k].iter().all(|p| p.group != spec.parameters[k].group)).collect();
+    let mut rows: Vec<&csv::StringRecord> = rows.iter().filter(|r| r.get(1 + np) == Some("completed")).collect();
+    rows.sort_by_key(|r| r.get(0).and_then(|p| p.parse::<usize>().ok()).unwrap_or(usize::MAX));
+    let columns = ["bike.crank_speed", "muscle_right.vs_fitness", "muscle_left.vs_fitness"];
+    let (mut cadence, mut fitness) = (Vec::new(), Vec::new());
+    let mut t_end: f64 = 0.0;
+    for r in rows {
+        let point = r.get(0).unwrap_or("");
+        let csv = runs.join(point).join("results.csv");
+        if !csv.is_file() {
+            continue;
+        }
+        let w = fescycle_experiments::sweep::window_means(&csv, 10.0, &columns)?;
+        let label: Vec<String> =
+            namers.iter().map(|&k| format!("{} = {}", spec.parameters[k].variable, r.get(1 + k).unwrap_or(""))).collect();
+        let label = label.join(", ");
+        t_end = t_end.max(w.last().map_or(0.0, |(t, _)| *t));
+        cadence.push(Series::new(label.clone(), w.iter().map(|(t, m)| (*t, m[0] * 30.0 / std::f64::consts::PI)).collect()));
+        fitness.push(Series::new(label, w.iter().map(|(t, m)| (*t, 0.5 * (m[1] + m[2]))).filter(|p| p.1.is_finite()).collect()));
+    }
+    if cadence.is_empty() {
+        return Ok(Vec::new());
+    }
+    for bound in [30.0, 40.0] {
+        cadence.push(Series::reference(if bound == 30.0 { "30-40 rpm (thesis)" } else { "" }, vec![(0.0, bound), (t_end, bound)]));
+    }
+    let chart = Chart {
+        title: "sessions: 10 s means".into(),
+        x_label: "time (s)".into(),
+        panels: vec![
+            Panel { y_label: "cadence (rpm)".into(), series: cadence, ..Panel::default() },
+            Panel { y_label: "vasti fitness (mean of both legs)".into(), series: fitness, ..Panel::default() },
+        ],
+    };
+    let mut out = Vec::new();
+    for ext in ["svg", "png"] {
+        let p = dir.join(format!("sessions.{ext}"));
+        chart.write(&p)?;
+        out.push(p);
+    }
+    Ok(out)
+}
