@@ -2,12 +2,12 @@
 //! point's parameter settings, reduced to its metrics (no CSV unless asked).
 //!
 //! Workers: evaluations run on a rayon pool of `jobs` threads, each evaluation on its own
-//! [`System`] (its own FMU instances), so workers share nothing. The master's [`System`] takes
-//! its parameter values when it is built and offers `fmi2Reset` for reruns with the *same*
-//! values only, so a point with new values is built afresh (the FMU archives are extracted
-//! and loaded again: about 2 ms per FMU here, see the report of `fescycle sweep` at the end).
-//! A point whose settings equal the previous point on the same worker reuses that worker's
-//! system through [`System::reset`].
+//! [`System`] (its own FMU instances), so workers share nothing. A worker builds its system
+//! once (the FMU archives extracted and loaded, the instances created) and evaluates every
+//! later point through [`System::reparameterise`]: `fmi2Reset` and the point's parameter
+//! values, which FMI 2.0 allows to be set again after a reset. A point whose settings equal
+//! the previous one is only reset. A failed point drops the worker's system (the next point
+//! builds afresh), so a failure never leaks into another point.
 
 use super::experiment::{Experiment, Setting};
 use fescycle::{Error, Result};
@@ -89,8 +89,25 @@ impl Evaluator<'_> {
     pub fn evaluate(&self, worker: &mut Worker, id: &str, settings: &[Setting]) -> Outcome {
         let t0 = Instant::now();
         let mut out = Outcome::default();
-        let reuse = matches!(&worker.last, Some((s, _)) if s.as_slice() == settings);
-        let system = if reuse {
+        let same = matches!(&worker.last, Some((s, _)) if s.as_slice() == settings);
+        if worker.last.is_some() && !same {
+            // Another point of the same experiment: same instances and connections, other
+            // parameter values. Reparameterise the worker's system instead of building anew.
+            let scenario = self.experiment.scenario_for(settings);
+            let (last, sys) = worker.last.as_mut().expect("checked");
+            match sys.reparameterise(&scenario.parameters) {
+                Ok(()) => *last = settings.to_vec(),
+                Err(e) => {
+                    // a bad value of this point (the same message a build gives) or a failed
+                    // fmi2Reset: the point failed, and the next one builds afresh
+                    worker.last = None;
+                    out.error = Some(e.to_string());
+                    out.wall_time_s = t0.elapsed().as_secs_f64();
+                    out.build_time_s = out.wall_time_s;
+                    return out;
+                }
+            }
+        } else if same {
             let (_, sys) = worker.last.as_mut().expect("checked");
             if let Err(e) = sys.reset() {
                 worker.last = None;
@@ -98,9 +115,10 @@ impl Evaluator<'_> {
                 out.wall_time_s = t0.elapsed().as_secs_f64();
                 return out;
             }
+        }
+        let system = if let Some((_, sys)) = worker.last.as_mut() {
             sys
         } else {
-            worker.last = None;
             let scenario = self.experiment.scenario_for(settings);
             match System::build(&scenario, &BuildOptions { metrics: true, ..self.build.clone() }) {
                 Ok(sys) => {

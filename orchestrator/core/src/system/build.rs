@@ -28,6 +28,34 @@ impl System {
     }
 }
 
+impl System {
+    /// The same system with other parameter values: `parameters` replaces the scenario's
+    /// whole `[parameters]` list (resolved, typed, converted and range-checked exactly as
+    /// [`System::build`] does; on an error the system is left as it was), then every instance is
+    /// `fmi2Reset` (FMI 2.0 section 4.2.4: back to the instantiated state, every variable at
+    /// its start value) and the new values are set at the next [`System::initialize`]. The
+    /// instances, connections, tables and recorded variables stay as built, so no FMU is
+    /// unpacked, loaded or instantiated again: a sweep or optimisation worker builds once and
+    /// reparameterises for every later point.
+    pub fn reparameterise(&mut self, parameters: &[ParameterDecl]) -> Result<()> {
+        let models = Models {
+            infos: self.slots.iter().map(|s| s.info.clone()).collect(),
+            fmu_of: vec![None; self.slots.len()],
+            fmus: Vec::new(),
+        };
+        let mut plan = Plan::empty(self.slots.len());
+        for p in parameters {
+            plan.parameter(&self.scenario, &models, p)?;
+        }
+        self.reset()?;
+        for (s, params) in self.slots.iter_mut().zip(plan.params) {
+            s.params = params;
+        }
+        self.scenario.parameters = parameters.to_vec();
+        Ok(())
+    }
+}
+
 // ----- 1. resolve: the models -----
 
 /// Each instance's model: an FMU (opened once per file) or a model crate linked directly.
@@ -165,9 +193,9 @@ impl Needs {
 }
 
 impl Plan {
-    fn resolve(scenario: &Scenario, models: &Models) -> Result<Plan> {
-        let n = scenario.instances.len();
-        let mut plan = Plan {
+    /// A plan for `n` instances with nothing in it yet.
+    fn empty(n: usize) -> Plan {
+        Plan {
             params: (0..n).map(|_| Params::default()).collect(),
             needs: Needs::new(n),
             inputs: Vec::new(),
@@ -177,7 +205,12 @@ impl Plan {
             init_edges: Vec::new(),
             record: Vec::new(),
             columns: Vec::new(),
-        };
+        }
+    }
+
+    fn resolve(scenario: &Scenario, models: &Models) -> Result<Plan> {
+        let n = scenario.instances.len();
+        let mut plan = Plan::empty(n);
         for p in &scenario.parameters {
             plan.parameter(scenario, models, p)?;
         }
