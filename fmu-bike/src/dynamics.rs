@@ -229,7 +229,54 @@ pub struct Plant {
 
 /// Capacity below which the friction clutch counts as open (N m).
 const CAP_EPS: f64 = 1e-9;
-const BISECT: usize = 40;
+/// Most iterations of the event search (break-away, slip reaching zero).
+const EVENT_ITERATIONS: usize = 60;
+/// Event times are located to within this (s): far below the 1 ms internal steps.
+const EVENT_TOLERANCE: f64 = 1e-10;
+
+/// The first time in `(0, h]` where `g` turns positive, given `g(0) <= 0 < g(h) = g_h`:
+/// a bracket `[lo, hi]` with `g(lo) <= 0 < g(hi)` shrunk by the Illinois variant of regula
+/// falsi (superlinear on the smooth event functions here; a bisection step whenever an
+/// interpolation stalls) until it is shorter than [`EVENT_TOLERANCE`]. Returns the bracket:
+/// `lo` with the payload `g` returned there (`None` for 0), and `hi`, the first length found
+/// to fail, with its payload (`p_h` for `h`).
+fn first_positive<P>(h: f64, g0: f64, g_h: f64, p_h: P, mut g: impl FnMut(f64) -> (f64, P)) -> (f64, Option<P>, f64, P) {
+    let (mut lo, mut hi) = (0.0, h);
+    let (mut g_lo, mut g_hi) = (g0.min(0.0), g_h);
+    let mut p_hi = p_h;
+    let mut p_lo = None;
+    let mut side = 0i8;
+    for _ in 0..EVENT_ITERATIONS {
+        if hi - lo <= EVENT_TOLERANCE {
+            break;
+        }
+        let mut mid = if g_hi > g_lo { lo + (hi - lo) * (-g_lo) / (g_hi - g_lo) } else { 0.5 * (lo + hi) };
+        // keep the trial strictly inside, and bisect if it hugs an end
+        let margin = 0.01 * (hi - lo);
+        if !(mid > lo + margin && mid < hi - margin) {
+            mid = 0.5 * (lo + hi);
+        }
+        let (gm, pm) = g(mid);
+        if gm <= 0.0 {
+            lo = mid;
+            g_lo = gm;
+            p_lo = Some(pm);
+            if side == -1 {
+                g_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = mid;
+            g_hi = gm;
+            p_hi = pm;
+            if side == 1 {
+                g_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    (lo, p_lo, hi, p_hi)
+}
 
 /// Internal integrator (FMU parameter `integrator_order`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -708,30 +755,20 @@ impl Plant {
             self.max_capacity_excess = self.max_capacity_excess.max(ex);
             return h;
         }
-        // break-away inside the step: bisection on the sub-step length; advance to the
+        // break-away inside the step: locate it on the sub-step length; advance to the
         // first failing length so the slip starts in the right direction
         let cap0 = self.capacity(e0, 0.0);
         let t0 = self.locked_torque(u);
-        let (mut lo, mut hi) = (0.0, h);
-        let mut x_hi = x;
-        let mut ex_hi = ex;
-        if t0.abs() <= cap0 {
-            for _ in 0..BISECT {
-                let mid = 0.5 * (lo + hi);
-                let (xm, exm) = self.rk_step(&self.x, mid, Coupling::Locked, e0, u, true);
-                if exm <= 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                    x_hi = xm;
-                    ex_hi = exm;
-                }
-            }
-            self.max_capacity_excess = self.max_capacity_excess.max(ex_hi);
+        let (hi, x_hi) = if t0.abs() <= cap0 {
+            let (_, _, t, (xm, exm)) = first_positive(h, t0.abs() - cap0, ex, (x, ex), |s| {
+                let (xm, exm) = self.rk_step(&self.x, s, Coupling::Locked, e0, u, true);
+                (exm, (xm, exm))
+            });
+            self.max_capacity_excess = self.max_capacity_excess.max(exm);
+            (t, xm)
         } else {
-            hi = 0.0;
-            x_hi = self.x;
-        }
+            (0.0, self.x)
+        };
         self.x = x_hi;
         self.x[WF] = self.x[W] / self.p.flywheel.gear_ratio;
         let tq = self.locked_torque(u);
@@ -750,18 +787,16 @@ impl Plant {
             self.x = x;
             return h;
         }
-        let (mut lo, mut hi) = (0.0, h);
-        let mut x_lo = self.x;
-        for _ in 0..BISECT {
-            let mid = 0.5 * (lo + hi);
-            let (xm, _) = self.rk_step(&self.x, mid, c, e0, u, false);
-            if sg * (xm[W] - rr * xm[WF]) > 0.0 {
-                lo = mid;
-                x_lo = xm;
-            } else {
-                hi = mid;
-            }
-        }
+        // g = -(slip in the slipping direction): <= 0 while slipping, > 0 once past zero
+        let g_of = |x: &X| -sg * (x[W] - rr * x[WF]);
+        let (g0, g_h) = (g_of(&self.x), g_of(&x));
+        let start = self.x;
+        // lo: the last length found still slipping the original way (within the tolerance)
+        let (lo, x_lo, _, _) = first_positive(h, g0, g_h, x, |s| {
+            let (xm, _) = self.rk_step(&start, s, c, e0, u, false);
+            (g_of(&xm), xm)
+        });
+        let x_lo = x_lo.unwrap_or(start);
         self.x = x_lo;
         // slip is now ~0 on the original side: lock (tiny loss recorded), then check capacity
         let cap = self.capacity(e0, lo);
