@@ -6,7 +6,7 @@
 #![allow(rustdoc::invalid_html_tags)]
 
 use clap::{Parser, Subcommand};
-use fescycle_cli::commands::{bench, fit, inertia, optimize, reference, results, run, ssp, sweep};
+use fescycle_cli::commands::{batch, bench, fit, inertia, optimize, reference, results, run, ssp, sweep};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -67,6 +67,9 @@ enum Command {
     /// experiment it compares with the thesis) and print the tables, or `--write README.md`
     /// to replace them between the README's `<!-- results:NAME -->` markers.
     Results(results::Args),
+    /// Run a scenario once per set of parameter values (a CSV file, one row per set), in
+    /// parallel: one results row per set with its status and every metric; resumable.
+    Batch(batch::Args),
 }
 
 fn main() -> ExitCode {
@@ -83,6 +86,7 @@ fn main() -> ExitCode {
         Command::Inertia(a) => inertia::main(a),
         Command::Fit(a) => fit::main(a),
         Command::Results(a) => results::main(a),
+        Command::Batch(a) => batch::main(a),
         Command::ExportSsp(a) => ssp::main(a),
     };
     match result {

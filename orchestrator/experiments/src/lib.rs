@@ -8,6 +8,7 @@
 //!   `[optimize]` table), shipped in `orchestrator/experiments/shipped/`;
 //! - [`eval`]: evaluating one point of an experiment (a full run reduced to its metrics);
 //! - [`sweep`]: parameter sweeps (thesis chapter 5), resumable;
+//! - [`batch`]: one run per row of a CSV file of parameter sets, resumable;
 //! - [`optimize`]: the thesis's GA and MOGA, and NSGA-II ([`fes_optim`]), checkpointed;
 //! - [`inertia`]: crank-referred inertia tables measured through `fes_bike` (eq. 5.3,
 //!   Appendix B);
@@ -18,6 +19,7 @@
 // Errors carry file, line, key and log lines; they are cold paths, so their size is fine.
 #![allow(clippy::result_large_err)]
 
+pub mod batch;
 pub mod bench;
 pub mod eval;
 pub mod experiment;

@@ -93,19 +93,7 @@ fn fingerprint(exp: &Experiment) -> Result<String> {
 /// Read an existing table: cut a torn last line, check the header, return the parameter
 /// cells of the rows in it.
 fn read_done(table: &Path, header: &[String], nparams: usize) -> Result<HashSet<Vec<String>>> {
-    let mut f = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(table)
-        .map_err(|e| Error::io(table, "open the sweep table", e))?;
-    let mut bytes = Vec::new();
-    f.read_to_end(&mut bytes).map_err(|e| Error::io(table, "read the sweep table", e))?;
-    if !bytes.is_empty() && !bytes.ends_with(b"\n") {
-        let keep = bytes.iter().rposition(|&b| b == b'\n').map(|i| i + 1).unwrap_or(0);
-        f.set_len(keep as u64).map_err(|e| Error::io(table, "cut the torn last line of the sweep table", e))?;
-        f.seek(SeekFrom::Start(keep as u64)).map_err(|e| Error::io(table, "seek in the sweep table", e))?;
-        bytes.truncate(keep);
-    }
+    let bytes = read_cutting_torn_line(table, "resume from the sweep table")?;
     let mut done = HashSet::new();
     if bytes.is_empty() {
         return Ok(done);
@@ -229,6 +217,26 @@ fn tune_point(
     };
     o.wall_time_s = t0.elapsed().as_secs_f64();
     (o, tuned)
+}
+
+/// The bytes of a streamed table, after cutting off a torn last line (a process killed
+/// mid-write) in the file itself, so that rows appended next start on a line of their own;
+/// `what` names the operation in an I/O error ("resume from the sweep table").
+pub(crate) fn read_cutting_torn_line(path: &Path, what: &'static str) -> Result<Vec<u8>> {
+    let mut f = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| Error::io(path, what, e))?;
+    let mut bytes = Vec::new();
+    f.read_to_end(&mut bytes).map_err(|e| Error::io(path, what, e))?;
+    if !bytes.is_empty() && !bytes.ends_with(b"\n") {
+        let keep = bytes.iter().rposition(|&b| b == b'\n').map(|i| i + 1).unwrap_or(0);
+        f.set_len(keep as u64).map_err(|e| Error::io(path, what, e))?;
+        f.seek(SeekFrom::Start(keep as u64)).map_err(|e| Error::io(path, what, e))?;
+        bytes.truncate(keep);
+    }
+    Ok(bytes)
 }
 
 /// Run (or resume) a sweep, streaming `<out>/sweep.csv`; `progress` counts points.

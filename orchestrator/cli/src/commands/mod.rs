@@ -1,6 +1,7 @@
 //! One module per `fescycle` command: its arguments (clap) and what it does with them, on top
 //! of the core (`fescycle`) and the experiments (`fescycle-experiments`).
 
+pub mod batch;
 pub mod bench;
 pub mod experiment_args;
 pub mod fit;

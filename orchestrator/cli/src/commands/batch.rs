@@ -1,0 +1,59 @@
+//! `fescycle batch SCENARIO --params sets.csv --out results.csv`: one run of the scenario per
+//! set of parameter values, in parallel, streamed and resumable
+//! ([`fescycle_experiments::batch`]).
+
+use fescycle::system::BuildOptions;
+use fescycle::{paths, Error, Result};
+use fescycle_experiments::batch::{run_batch, BatchOptions};
+use std::path::PathBuf;
+
+/// Command-line arguments of `fescycle batch`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A scenario file or the name of a shipped scenario.
+    pub scenario: String,
+    /// The sets: a CSV file with a header of instance.variable columns (and optionally `id`),
+    /// one row per set; cells as in scenario files ("35 rpm" carries a unit).
+    #[arg(long, value_name = "SETS.csv")]
+    pub params: PathBuf,
+    /// The results table: id, the set's values, status (ok or the error), wall time, every
+    /// metric. A rerun with the same file runs only the sets not in it yet.
+    #[arg(long, value_name = "RESULTS.csv")]
+    pub out: PathBuf,
+    /// Parallel workers [default: the number of cores].
+    #[arg(long, short, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Directory holding the .fmu files [default: <workspace>/target/fmu].
+    #[arg(long, value_name = "DIR", env = fescycle::paths::FMU_DIR_ENV)]
+    pub fmu_dir: Option<PathBuf>,
+    /// No progress bar and no messages.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Entry point of `fescycle batch`.
+pub fn main(args: Args) -> Result<()> {
+    let path = paths::find_scenario(&args.scenario)?;
+    let scenario = fescycle::ssp::load(&path)?;
+    let build = BuildOptions { fmu_dir: paths::fmu_dir(args.fmu_dir.as_deref()), monolithic: false, metrics: true };
+    let opts = BatchOptions { params: args.params.clone(), out: args.out.clone(), jobs: args.jobs, build };
+    let stop = crate::signals::stop_flag();
+    let progress = crate::progress::or_quiet(args.quiet, crate::progress::Bar::points);
+    let s = run_batch(&scenario, &opts, Some(&stop), &*progress)?;
+    if !args.quiet {
+        eprintln!(
+            "{} sets: {} run now ({} ok, {} failed), {} already in the table; {:.1} s wall",
+            s.total,
+            s.ran,
+            s.ran - s.failed,
+            s.failed,
+            s.skipped,
+            s.wall_time_s
+        );
+    }
+    println!("{}", args.out.display());
+    if s.interrupted {
+        return Err(Error::Interrupted { time: 0.0 });
+    }
+    Ok(())
+}
