@@ -98,8 +98,6 @@ pub struct ForceDrop {
     in_burst: bool,
     burst_sum: f64,
     burst_samples: u32,
-    /// PhaseEntries: inside a stimulation phase.
-    in_phase: bool,
 }
 
 impl ForceDrop {
@@ -122,15 +120,12 @@ impl ForceDrop {
         }
         if !in_phase {
             self.end_burst();
-            self.in_phase = false;
-            return;
-        }
-        self.in_phase = true;
-        if pulse_width > 0.0 {
+        } else if pulse_width > 0.0 {
             self.add_pulse(pulse_width);
         }
     }
 
+    #[inline]
     fn add_pulse(&mut self, pulse_width: f64) {
         if !self.in_burst {
             self.in_burst = true;
@@ -142,6 +137,7 @@ impl ForceDrop {
         self.burst_samples += 1;
     }
 
+    #[inline]
     fn end_burst(&mut self) {
         if self.in_burst {
             self.in_burst = false;
@@ -153,17 +149,9 @@ impl ForceDrop {
     #[inline]
     pub fn sample(&mut self, pulse_width: f64) {
         if pulse_width > 0.0 {
-            if !self.in_burst {
-                self.in_burst = true;
-                self.bursts = self.bursts.saturating_add(1);
-                self.burst_sum = 0.0;
-                self.burst_samples = 0;
-            }
-            self.burst_sum += pulse_width;
-            self.burst_samples += 1;
-        } else if self.in_burst {
-            self.in_burst = false;
-            self.completed_sum += self.burst_sum / self.burst_samples as f64;
+            self.add_pulse(pulse_width);
+        } else {
+            self.end_burst();
         }
     }
 

@@ -21,14 +21,13 @@
 //! cut off first) and runs only the sets whose id is not in it yet; a file with other
 //! columns is refused, never overwritten.
 
-use crate::eval::{Evaluator, Outcome, Worker};
+use crate::eval::{evaluate_streamed, Evaluator, Outcome, Worker};
 use crate::experiment::{self, number_cell, Experiment, Kind, Setting, SweepSpec};
 use fescycle::error::Location;
 use fescycle::progress::Progress;
 use fescycle::scenario::{ParamValue, Scenario};
 use fescycle::system::{BuildOptions, System};
 use fescycle::{Error, Result};
-use rayon::prelude::*;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -259,43 +258,26 @@ pub fn run_batch(scenario: &Scenario, opts: &BatchOptions, stop: Option<&AtomicB
     let exp = as_experiment(scenario);
     let ev = Evaluator { experiment: &exp, build: opts.build.clone(), keep_runs: None, stop };
     let pool = crate::pool(opts.jobs)?;
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
     let (mut ran, mut failed, mut interrupted) = (0, 0, false);
     let mut write_result: Result<()> = Ok(());
-    std::thread::scope(|s| {
-        let (todo, ev) = (&todo, &ev);
-        s.spawn(move || {
-            pool.install(|| {
-                todo.par_iter().enumerate().for_each_init(
-                    || (Worker::default(), tx.clone()),
-                    |(worker, tx), (k, set)| {
-                        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-                            return;
-                        }
-                        let _ = tx.send((k, ev.evaluate(worker, &set.id, &set.settings)));
-                    },
-                )
-            });
-            drop(tx);
-        });
-        for (k, o) in rx {
-            if o.interrupted {
-                interrupted = true;
-                continue;
-            }
-            if write_result.is_err() {
-                continue;
-            }
-            ran += 1;
-            if o.error.is_some() {
-                failed += 1;
-            }
-            write_result = w
-                .write_record(row(todo[k], &o, &metric_cols))
-                .map_err(csv_err)
-                .and_then(|_| w.flush().map_err(|e| Error::io(out, "write the batch results", e)));
-            progress.set(ran as u64, &format_args!("{} {}", todo[k].id, if o.error.is_some() { "failed" } else { "ok" }));
+    let evaluate = |worker: &mut Worker, set: &&Set| ev.evaluate(worker, &set.id, &set.settings);
+    evaluate_streamed(&pool, &todo, stop, evaluate, |k, o: Outcome| {
+        if o.interrupted {
+            interrupted = true;
+            return;
         }
+        if write_result.is_err() {
+            return;
+        }
+        ran += 1;
+        if o.error.is_some() {
+            failed += 1;
+        }
+        write_result = w
+            .write_record(row(todo[k], &o, &metric_cols))
+            .map_err(csv_err)
+            .and_then(|_| w.flush().map_err(|e| Error::io(out, "write the batch results", e)));
+        progress.set(ran as u64, &format_args!("{} {}", todo[k].id, if o.error.is_some() { "failed" } else { "ok" }));
     });
     progress.finish();
     write_result?;

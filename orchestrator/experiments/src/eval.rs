@@ -93,9 +93,9 @@ impl Evaluator<'_> {
         if worker.last.is_some() && !same {
             // Another point of the same experiment: same instances and connections, other
             // parameter values. Reparameterise the worker's system instead of building anew.
-            let scenario = self.experiment.scenario_for(settings);
+            let parameters = self.experiment.parameters_for(settings);
             let (last, sys) = worker.last.as_mut().expect("checked");
-            match sys.reparameterise(&scenario.parameters) {
+            match sys.reparameterise(&parameters) {
                 Ok(()) => *last = settings.to_vec(),
                 Err(e) => {
                     // a bad value of this point (the same message a build gives) or a failed
@@ -171,4 +171,40 @@ fn metrics_only(system: &mut System, stop: Option<&AtomicBool>) -> Result<Map<St
         system.run(&mut observers, RunControl { progress: None, stop })?;
     }
     Ok(metrics.results())
+}
+
+/// Evaluate `items` in parallel on `pool`, each worker thread with its own [`Worker`] (built
+/// once, reparameterised for later items), and hand every result to `done` on the calling
+/// thread as it finishes (in finishing order, with the item's index), so tables can be
+/// streamed row by row. Once `stop` is set no further item starts.
+pub fn evaluate_streamed<T: Sync, R: Send>(
+    pool: &rayon::ThreadPool,
+    items: &[T],
+    stop: Option<&AtomicBool>,
+    eval: impl Fn(&mut Worker, &T) -> R + Sync,
+    mut done: impl FnMut(usize, R),
+) {
+    use rayon::prelude::*;
+    use std::sync::atomic::Ordering;
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, R)>();
+    std::thread::scope(|s| {
+        let eval = &eval;
+        s.spawn(move || {
+            pool.install(|| {
+                items.par_iter().enumerate().for_each_init(
+                    || (Worker::default(), tx.clone()),
+                    |(worker, tx), (k, item)| {
+                        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                            return;
+                        }
+                        let _ = tx.send((k, eval(worker, item)));
+                    },
+                )
+            });
+            drop(tx);
+        });
+        for (k, r) in rx {
+            done(k, r);
+        }
+    });
 }

@@ -730,6 +730,14 @@ impl Experiment {
         s
     }
 
+    /// The base scenario's `[parameters]` with `settings` applied (what
+    /// [`System::reparameterise`] takes), without copying the rest of the scenario.
+    pub fn parameters_for(&self, settings: &[Setting]) -> Vec<ParameterDecl> {
+        let mut p = self.base.parameters.clone();
+        apply_to(&mut p, settings);
+        p
+    }
+
     /// Check the experiment against the models without running: build the system (which
     /// resolves every variable and unit) for each of `settings_sets`. Returns how many were
     /// built.
@@ -745,9 +753,14 @@ impl Experiment {
 
 /// Apply settings to a scenario (replacing earlier values of the same variable).
 pub fn apply(s: &mut Scenario, settings: &[Setting]) {
+    apply_to(&mut s.parameters, settings);
+}
+
+/// Apply settings to a parameter list (replacing earlier values of the same variable).
+fn apply_to(parameters: &mut Vec<ParameterDecl>, settings: &[Setting]) {
     for st in settings {
-        s.parameters.retain(|p| !(p.target.instance == st.instance && p.target.variable == st.variable));
-        s.parameters.push(ParameterDecl {
+        parameters.retain(|p| !(p.target.instance == st.instance && p.target.variable == st.variable));
+        parameters.push(ParameterDecl {
             target: VarRef { instance: st.instance.clone(), variable: st.variable.clone(), at: st.at.clone() },
             value: st.value.clone(),
             value_at: st.at.clone(),

@@ -150,28 +150,6 @@ pub enum Value {
     Text(String),
 }
 
-/// A summary's metrics as `name -> value` (`final.<instance>.<variable>` flattened).
-fn metrics_of(summary: &serde_json::Map<String, serde_json::Value>) -> BTreeMap<String, f64> {
-    let mut m = BTreeMap::new();
-    for (k, v) in summary {
-        match v {
-            serde_json::Value::Number(x) => {
-                m.insert(k.clone(), x.as_f64().unwrap_or(f64::NAN));
-            }
-            serde_json::Value::Null => {
-                m.insert(k.clone(), f64::NAN);
-            }
-            serde_json::Value::Object(o) => {
-                for (k2, v2) in o {
-                    m.insert(format!("{k}.{k2}"), v2.as_f64().unwrap_or(f64::NAN));
-                }
-            }
-            _ => {}
-        }
-    }
-    m
-}
-
 fn get(m: &BTreeMap<String, f64>, k: &str) -> std::result::Result<f64, String> {
     m.get(k).copied().ok_or_else(|| format!("no metric '{k}'"))
 }
@@ -187,7 +165,7 @@ pub fn scenario_rows(spec: &Spec, opts: &Options) -> Result<Vec<Rendered>> {
         let scenario = fescycle::ssp::load(&path)?;
         let started = Instant::now();
         let out = run(&scenario, &RunOptions { out_dir: opts.out.join(&r.scenario), build: opts.build.clone() }, None, &())?;
-        runs.push((metrics_of(&out.summary.metrics), started.elapsed().as_secs_f64()));
+        runs.push((crate::eval::flatten(&out.summary.metrics), started.elapsed().as_secs_f64()));
     }
     let by_name: BTreeMap<&str, &BTreeMap<String, f64>> =
         spec.scenarios.iter().zip(&runs).map(|(r, (m, _))| (r.scenario.as_str(), m)).collect();

@@ -18,12 +18,11 @@
 //!
 //! The command line draws the figures from the table when the sweep is done.
 
-use crate::eval::{Evaluator, Outcome, Worker};
+use crate::eval::{evaluate_streamed, Evaluator, Outcome, Worker};
 use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Point, Setting, SweepSpec};
 use fescycle::progress::Progress;
 use fescycle::system::BuildOptions;
 use fescycle::{Error, Result};
-use rayon::prelude::*;
 use std::collections::HashSet;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
@@ -295,57 +294,37 @@ pub fn run_sweep(
     let ev = Evaluator { experiment: exp, build: opts.build.clone(), keep_runs, stop };
     let inner = Evaluator { experiment: exp, build: opts.build.clone(), keep_runs: None, stop };
     let pool = crate::pool(opts.jobs)?;
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome, Option<Tuned>)>();
     let mut ran = 0;
     let mut failed = 0;
     let mut interrupted = false;
     let mut build_time = 0.0;
     let mut write_result: Result<()> = Ok(());
-    std::thread::scope(|s| {
-        let todo = &todo;
-        let ev = &ev;
-        let inner = &inner;
-        s.spawn(move || {
-            pool.install(|| {
-                todo.par_iter().enumerate().for_each_init(
-                    || (Worker::default(), tx.clone()),
-                    |(worker, tx), (k, p)| {
-                        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-                            return;
-                        }
-                        let (o, tuned) = match &spec.tune {
-                            Some(tune) => {
-                                let (o, t) = tune_point(ev, inner, worker, tune, p, stop);
-                                (o, Some(t))
-                            }
-                            None => (ev.evaluate(worker, &p.index.to_string(), &p.settings), None),
-                        };
-                        let _ = tx.send((k, o, tuned));
-                    },
-                )
-            });
-            drop(tx);
-        });
-        for (k, o, tuned) in rx {
-            if o.interrupted {
-                interrupted = true;
-                continue;
-            }
-            if write_result.is_err() {
-                continue;
-            }
-            let p = todo[k];
-            ran += 1;
-            build_time += o.build_time_s;
-            if o.error.is_some() {
-                failed += 1;
-            }
-            write_result = w
-                .write_record(row(p, &o, &metric_cols, tuned.as_ref()))
-                .map_err(csv_err)
-                .and_then(|_| w.flush().map_err(|e| Error::io(&table, "write the sweep table", e)));
-            progress.set(ran as u64, &PointStatus(p, &o));
+    let evaluate = |worker: &mut Worker, p: &&Point| match &spec.tune {
+        Some(tune) => {
+            let (o, t) = tune_point(&ev, &inner, worker, tune, p, stop);
+            (o, Some(t))
         }
+        None => (ev.evaluate(worker, &p.index.to_string(), &p.settings), None),
+    };
+    evaluate_streamed(&pool, &todo, stop, evaluate, |k, (o, tuned): (Outcome, Option<Tuned>)| {
+        if o.interrupted {
+            interrupted = true;
+            return;
+        }
+        if write_result.is_err() {
+            return;
+        }
+        let p = todo[k];
+        ran += 1;
+        build_time += o.build_time_s;
+        if o.error.is_some() {
+            failed += 1;
+        }
+        write_result = w
+            .write_record(row(p, &o, &metric_cols, tuned.as_ref()))
+            .map_err(csv_err)
+            .and_then(|_| w.flush().map_err(|e| Error::io(&table, "write the sweep table", e)));
+        progress.set(ran as u64, &PointStatus(p, &o));
     });
     progress.finish();
     write_result?;

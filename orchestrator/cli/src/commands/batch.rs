@@ -2,7 +2,6 @@
 //! set of parameter values, in parallel, streamed and resumable
 //! ([`fescycle_experiments::batch`]).
 
-use fescycle::system::BuildOptions;
 use fescycle::{paths, Error, Result};
 use fescycle_experiments::batch::{run_batch, BatchOptions};
 use std::path::PathBuf;
@@ -20,12 +19,8 @@ pub struct Args {
     /// metric. A rerun with the same file runs only the sets not in it yet.
     #[arg(long, value_name = "RESULTS.csv")]
     pub out: PathBuf,
-    /// Parallel workers [default: the number of cores].
-    #[arg(long, short, value_name = "N")]
-    pub jobs: Option<usize>,
-    /// Directory holding the .fmu files [default: <workspace>/target/fmu].
-    #[arg(long, value_name = "DIR", env = fescycle::paths::FMU_DIR_ENV)]
-    pub fmu_dir: Option<PathBuf>,
+    #[command(flatten)]
+    pub workers: super::experiment_args::WorkerArgs,
     /// No progress bar and no messages.
     #[arg(long, short)]
     pub quiet: bool,
@@ -35,8 +30,7 @@ pub struct Args {
 pub fn main(args: Args) -> Result<()> {
     let path = paths::find_scenario(&args.scenario)?;
     let scenario = fescycle::ssp::load(&path)?;
-    let build = BuildOptions { fmu_dir: paths::fmu_dir(args.fmu_dir.as_deref()), monolithic: false, metrics: true };
-    let opts = BatchOptions { params: args.params.clone(), out: args.out.clone(), jobs: args.jobs, build };
+    let opts = BatchOptions { params: args.params.clone(), out: args.out.clone(), jobs: args.workers.jobs, build: args.workers.build(false) };
     let stop = crate::signals::stop_flag();
     let progress = crate::progress::or_quiet(args.quiet, crate::progress::Bar::points);
     let s = run_batch(&scenario, &opts, Some(&stop), &*progress)?;

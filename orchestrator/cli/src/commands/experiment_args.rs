@@ -15,12 +15,8 @@ pub struct ExperimentArgs {
     /// same directory resumes: points already in <out>/sweep.csv are skipped.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Parallel workers, each with its own FMU instances [default: the number of cores].
-    #[arg(long, short, value_name = "N")]
-    pub jobs: Option<usize>,
-    /// Directory holding the .fmu files [default: <workspace>/target/fmu].
-    #[arg(long, value_name = "DIR", env = fescycle::paths::FMU_DIR_ENV)]
-    pub fmu_dir: Option<PathBuf>,
+    #[command(flatten)]
+    pub workers: WorkerArgs,
     /// Link the model crates directly instead of loading the FMUs.
     #[arg(long)]
     pub monolithic: bool,
@@ -33,13 +29,31 @@ pub struct ExperimentArgs {
     pub quiet: bool,
 }
 
+/// Where the FMUs are and how many workers evaluate in parallel: what every command that
+/// runs many evaluations (`sweep`, `optimize`, `batch`, `results`) takes.
+#[derive(clap::Args, Debug)]
+pub struct WorkerArgs {
+    /// Parallel workers, each with its own FMU instances [default: the number of cores].
+    #[arg(long, short, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Directory holding the .fmu files [default: <workspace>/target/fmu].
+    #[arg(long, value_name = "DIR", env = fescycle::paths::FMU_DIR_ENV)]
+    pub fmu_dir: Option<PathBuf>,
+}
+
+impl WorkerArgs {
+    /// Build options for the FMU path (or the linked crates with `monolithic`), metrics on.
+    pub fn build(&self, monolithic: bool) -> BuildOptions {
+        BuildOptions { fmu_dir: paths::fmu_dir(self.fmu_dir.as_deref()), monolithic, metrics: true }
+    }
+}
+
 impl ExperimentArgs {
     /// The experiment file, the parsed experiment and the build options.
     pub fn load(&self) -> Result<(PathBuf, Experiment, BuildOptions)> {
         let path = experiment::find_experiment(&self.experiment)?;
         let exp = Experiment::from_file(&path)?;
-        let build = BuildOptions { fmu_dir: paths::fmu_dir(self.fmu_dir.as_deref()), monolithic: self.monolithic, metrics: true };
-        Ok((path, exp, build))
+        Ok((path, exp, self.workers.build(self.monolithic)))
     }
 
     /// `--out`, else `results/<experiment file stem>`.

@@ -38,7 +38,7 @@ pub fn main(args: Args) -> Result<()> {
     }
     let opts = OptimizeOptions {
         out: args.common.out_dir(&path),
-        jobs: args.common.jobs,
+        jobs: args.common.workers.jobs,
         build,
         resume: args.resume,
         generations: args.generations,

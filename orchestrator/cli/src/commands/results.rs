@@ -6,8 +6,7 @@
 //! Sections: `scenarios` (the scenario rows, deterministic: the test suite checks them),
 //! `scenario-wall-times`, `experiments` (with the wall time of each row).
 
-use fescycle::system::BuildOptions;
-use fescycle::{paths, Error, Result};
+use fescycle::{Error, Result};
 use fescycle_experiments::experiment::Kind;
 use fescycle_experiments::results::{self, Options, Rendered, Spec};
 use std::path::PathBuf;
@@ -28,12 +27,8 @@ pub struct Args {
     /// Where the runs go [default: results/readme].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Parallel workers for the experiments [default: the number of cores].
-    #[arg(long, short, value_name = "N")]
-    pub jobs: Option<usize>,
-    /// Directory holding the .fmu files [default: <workspace>/target/fmu].
-    #[arg(long, value_name = "DIR", env = fescycle::paths::FMU_DIR_ENV)]
-    pub fmu_dir: Option<PathBuf>,
+    #[command(flatten)]
+    pub workers: super::experiment_args::WorkerArgs,
 }
 
 /// The scenario table as the README shows it.
@@ -52,8 +47,8 @@ pub fn main(args: Args) -> Result<()> {
     let spec = Spec::from_file(&spec_path)?;
     let opts = Options {
         out: args.out.clone().unwrap_or_else(|| PathBuf::from("results").join("readme")),
-        build: BuildOptions { fmu_dir: paths::fmu_dir(args.fmu_dir.as_deref()), monolithic: false, metrics: true },
-        jobs: args.jobs,
+        build: args.workers.build(false),
+        jobs: args.workers.jobs,
     };
     let scen = results::scenario_rows(&spec, &opts)?;
     let mut sections = vec![("scenarios", scenario_table(&scen)), ("scenario-wall-times", wall_times(&scen))];

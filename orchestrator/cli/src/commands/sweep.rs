@@ -31,7 +31,7 @@ pub fn main(args: Args) -> Result<()> {
         return dry_run(&exp, spec, &points, &build);
     }
     let c = &args.common;
-    let opts = SweepOptions { out: c.out_dir(&path), jobs: c.jobs, build, keep_runs: args.keep_runs };
+    let opts = SweepOptions { out: c.out_dir(&path), jobs: c.workers.jobs, build, keep_runs: args.keep_runs };
     let stop = crate::signals::stop_flag();
     let progress = crate::progress::or_quiet(c.quiet, crate::progress::Bar::points);
     let summary = run_sweep(&exp, &opts, Some(&stop), &*progress)?;
