@@ -7,6 +7,7 @@
 //! - `ref-results`: regenerate each FMU's reference result beside its modelDescription;
 //! - `digests`: record the SHA-256 of every shipped scenario's results.csv;
 //! - `results`: regenerate the README's results tables (`fescycle results --write README.md`);
+//! - `wheel`: the Python package as a wheel in `target/wheels/` (maturin, in the test venv);
 //! - `test`: the whole test suite (what `.ci/run` and the README run);
 //! - `run`: the main job: package the FMUs if needed, then `fescycle run` a scenario
 //!   (default: the chapter 4.5.2 flywheel cadence control).
@@ -14,6 +15,7 @@
 mod package;
 mod reference;
 mod testsuite;
+mod wheel;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -70,6 +72,13 @@ enum Command {
         /// Further arguments for `fescycle results` (e.g. --scenarios-only, --jobs N).
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         rest: Vec<String>,
+    },
+    /// Build the Python package `fescycle` as a wheel in target/wheels/ (maturin from the
+    /// test venv, which is created if needed) and print its path; `--install` also installs
+    /// it into that venv.
+    Wheel {
+        #[arg(long)]
+        install: bool,
     },
     /// Run every test: package the FMUs, set up the Python venv (FMPy) and libclang for the
     /// `fmi` crate, then `cargo test --workspace` and the FMPy tests.
@@ -131,6 +140,14 @@ fn main() -> ExitCode {
         Command::Digests => digests(),
         Command::Results { rest } => results(&rest),
         Command::Test { no_python } => testsuite::run(!no_python),
+        Command::Wheel { install } => testsuite::venv().and_then(|py| {
+            let whl = wheel::build(&py, true)?;
+            if install {
+                wheel::install(&py, &whl)?;
+            }
+            println!("{}", whl.display());
+            Ok(())
+        }),
         Command::Run { scenario, rest } => run_scenario(&scenario, &rest),
     };
     match result {

@@ -35,10 +35,13 @@ fn package_sets(sets: &[(&[(&str, &str)], &Path)]) -> Result<Vec<PathBuf>, Strin
     for (id, _) in sets.iter().flat_map(|s| s.0.iter()) {
         cmd.args(["-p", id]);
     }
-    cmd.args(["-p", "fescycle-cli"]);
+    // The Python package's native module too: it shares the whole dependency tree, and its
+    // PyO3 macros add features to `syn` that, built apart, would rebuild the proc macros and
+    // everything on them (faer's equator) a second time.
+    cmd.args(["-p", "fescycle-cli", "-p", "fescycle-python"]);
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err("cargo build --release of the FMU libraries and fescycle failed".into());
+        return Err("cargo build --release of the FMU libraries, fescycle and the Python module failed".into());
     }
     let mut written = Vec::new();
     for (fmus, out) in sets {
@@ -56,7 +59,35 @@ fn package_sets(sets: &[(&[(&str, &str)], &Path)]) -> Result<Vec<PathBuf>, Strin
             written.push(fmu);
         }
     }
+    python_data(&sets[0].1)?;
     Ok(written)
+}
+
+/// Copy the FMUs (from `fmu_dir`), the shipped scenarios and the shipped experiments into
+/// `python/fescycle/data/` (not committed), where the wheel takes them as package data.
+pub fn python_data(fmu_dir: &Path) -> Result<(), String> {
+    let data = root().join("python").join("fescycle").join("data");
+    let copies = [
+        (fmu_dir.to_path_buf(), data.join("fmu"), "fmu"),
+        (root().join("orchestrator").join("scenarios"), data.join("scenarios"), ""),
+        (root().join("orchestrator").join("experiments").join("shipped"), data.join("experiments"), ""),
+    ];
+    for (from, to, ext) in copies {
+        if to.exists() {
+            fs::remove_dir_all(&to).map_err(|e| format!("cannot clear {}: {e}", to.display()))?;
+        }
+        fs::create_dir_all(&to).map_err(|e| format!("cannot create {}: {e}", to.display()))?;
+        let entries = fs::read_dir(&from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
+        for entry in entries.flatten() {
+            let p = entry.path();
+            let wanted = p.is_file() && (ext.is_empty() || p.extension().is_some_and(|x| x == ext));
+            if wanted {
+                let dest = to.join(entry.file_name());
+                fs::copy(&p, &dest).map_err(|e| format!("cannot copy {} to {}: {e}", p.display(), dest.display()))?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The committed modelDescription of a model: `modelDescriptions/<id>.xml` for the shipped

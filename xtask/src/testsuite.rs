@@ -13,7 +13,10 @@
 //!    compiler's own `stddef.h` directory added since the wheel ships no clang resource
 //!    headers;
 //! 5. the Python tests in `tests/python` (FMPy and libcosim as independent importers and
-//!    masters).
+//!    masters);
+//! 6. the Python package: the wheel built by maturin (`cargo xtask wheel`), installed in the
+//!    venv, and `python/tests` run against it (runs and batches beside the command line's,
+//!    the Dask driver and the pymoo problem on a 2-worker LocalCluster).
 //!
 //! Every step runs even when an earlier one fails; the exit code is non-zero if any failed.
 
@@ -42,7 +45,7 @@ fn output(cmd: &mut Command) -> Option<String> {
 }
 
 /// Create or update `.venv`; returns its Python.
-fn venv() -> Result<PathBuf, String> {
+pub fn venv() -> Result<PathBuf, String> {
     let dir = root().join(".venv");
     let python = dir.join("bin").join("python");
     if !python.exists() {
@@ -122,6 +125,27 @@ pub fn run(python_tests: bool) -> Result<(), String> {
             .env("FES_FMU_DIR", &fmu_dir).env("FES_TEST_FMU_DIR", &test_fmu_dir);
         if !step("pytest tests/python (FMPy)", &mut py) {
             failures.push("pytest");
+        }
+        // The Python package: build the wheel (maturin, the tree compiled above), install it
+        // in the venv, test it as a user would have it (its own packaged FMUs and data:
+        // FES_FMU_DIR is not passed).
+        match crate::wheel::build(&python, false).and_then(|whl| crate::wheel::install(&python, &whl)) {
+            Ok(()) => {
+                let mut pkg = Command::new(&python);
+                pkg.current_dir(root())
+                    .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "python/tests"])
+                    .env_remove("FES_FMU_DIR")
+                    .env_remove("FES_SCENARIO_DIR")
+                    .env_remove("FES_EXPERIMENT_DIR")
+                    .env("FESCYCLE_BIN", target_dir().join("release").join("fescycle"));
+                if !step("pytest python/tests (the fescycle wheel, Dask, pymoo)", &mut pkg) {
+                    failures.push("python package");
+                }
+            }
+            Err(e) => {
+                eprintln!("==> the fescycle wheel: {e}");
+                failures.push("wheel");
+            }
         }
     }
     if failures.is_empty() {

@@ -78,9 +78,35 @@ fn bad(path: &Path, line: usize, message: impl std::fmt::Display) -> Error {
     }
 }
 
+/// `instance.variable` split, its instance checked against the scenario; the error says why
+/// not (`"\"x.y\": no instance 'x' in the scenario (its instances: ...)"`).
+fn target<'a>(scenario: &Scenario, name: &'a str) -> std::result::Result<(&'a str, &'a str), String> {
+    let Some((inst, var)) = name.split_once('.').filter(|(i, v)| !i.is_empty() && !v.is_empty() && !v.contains('.')) else {
+        return Err(format!("\"{name}\" is not instance.variable"));
+    };
+    if scenario.instance_index(inst).is_none() {
+        let known: Vec<&str> = scenario.instances.iter().map(|i| i.name.as_str()).collect();
+        return Err(format!("\"{name}\": no instance '{inst}' in the scenario (its instances: {})", known.join(", ")));
+    }
+    Ok((inst, var))
+}
+
+/// One override `instance.variable = value` of `scenario`, given by a program (the Python
+/// package's `fescycle.run(scenario, **overrides)`): the instance is checked here, the
+/// variable and the value's unit when the system is built (messages name `key`).
+pub fn override_setting(scenario: &Scenario, name: &str, value: ParamValue, origin: &Path) -> Result<Setting> {
+    let (inst, var) = target(scenario, name).map_err(|why| Error::Data { message: format!("override {why}") })?;
+    Ok(Setting {
+        instance: inst.to_string(),
+        variable: var.to_string(),
+        value,
+        at: Location { file: origin.to_path_buf(), line: 0, key: name.to_string() },
+    })
+}
+
 /// A cell as a parameter value: a boolean, an integer, a number, else text (a number with a
 /// unit or a String value, decided by the variable's type when the system is built).
-fn cell_value(cell: &str) -> ParamValue {
+pub fn cell_value(cell: &str) -> ParamValue {
     let c = cell.trim();
     match c {
         "true" => return ParamValue::Boolean(true),
@@ -117,13 +143,7 @@ impl Sets {
             if Some(k) == id_col {
                 continue;
             }
-            let Some((inst, var)) = h.split_once('.').filter(|(i, v)| !i.is_empty() && !v.is_empty()) else {
-                return Err(bad(path, 1, format!("column {} \"{h}\" is not instance.variable (or id)", k + 1)));
-            };
-            if scenario.instance_index(inst).is_none() {
-                let known: Vec<&str> = scenario.instances.iter().map(|i| i.name.as_str()).collect();
-                return Err(bad(path, 1, format!("column \"{h}\": no instance '{inst}' in the scenario (its instances: {})", known.join(", "))));
-            }
+            let (inst, var) = target(scenario, h).map_err(|why| bad(path, 1, format!("column {why}")))?;
             if columns.contains(h) {
                 return Err(bad(path, 1, format!("column \"{h}\" appears twice")));
             }
@@ -176,7 +196,7 @@ impl Sets {
 }
 
 /// The scenario as an experiment whose points are the sets.
-fn as_experiment(scenario: &Scenario) -> Experiment {
+pub fn as_experiment(scenario: &Scenario) -> Experiment {
     Experiment {
         path: scenario.path.clone(),
         name: scenario.name.clone(),

@@ -140,8 +140,9 @@ fn write_history(path: &Path, run: &Run) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(io_tool(path, "replace the history"))
 }
 
-/// The objectives of one outcome.
-pub(crate) fn objectives_of(spec: &OptimizeSpec, o: &Outcome) -> std::result::Result<Vec<f64>, String> {
+/// The objectives of one outcome: its error, a violated constraint, or the objectives'
+/// values (minimised).
+pub fn objectives_of(spec: &OptimizeSpec, o: &Outcome) -> std::result::Result<Vec<f64>, String> {
     if let Some(e) = &o.error {
         return Err(e.clone());
     }

@@ -78,7 +78,7 @@ pub fn header(exp: &Experiment, spec: &SweepSpec) -> Vec<String> {
 /// What a resumed sweep must share with the table it continues: the SHA-256 of the experiment
 /// file and of its base scenario file (the points, overrides, stop time and models all come
 /// from them).
-fn fingerprint(exp: &Experiment) -> Result<String> {
+pub fn fingerprint(exp: &Experiment) -> Result<String> {
     use sha2::{Digest, Sha256};
     let mut h = Sha256::new();
     for p in [&exp.path, &exp.base.path] {
@@ -121,7 +121,8 @@ fn read_done(table: &Path, header: &[String], nparams: usize) -> Result<HashSet<
     Ok(done)
 }
 
-fn row(point: &Point, o: &Outcome, metric_cols: &[String], tuned: Option<&Tuned>) -> Vec<String> {
+/// A finished point's row of the sweep table (the columns of [`header`]).
+pub fn row(point: &Point, o: &Outcome, metric_cols: &[String], tuned: Option<&Tuned>) -> Vec<String> {
     let mut r = vec![point.index.to_string()];
     r.extend(point.cells());
     r.push(o.status().to_string());
@@ -218,6 +219,28 @@ fn tune_point(
     (o, tuned)
 }
 
+/// Evaluate one point of a sweep on `worker`: a run with the point's settings, or with
+/// `[tune]` the per-point optimisation and then the best solution's run. `ev` keeps the
+/// point's run when asked, `inner` (no kept runs) evaluates the tuning candidates. This is
+/// the whole of a point's work, shared by [`run_sweep`] and by drivers that distribute the
+/// points (the Python package's Dask driver).
+pub fn evaluate_point(
+    ev: &Evaluator,
+    inner: &Evaluator,
+    worker: &mut Worker,
+    spec: &SweepSpec,
+    point: &Point,
+    stop: Option<&AtomicBool>,
+) -> (Outcome, Option<Tuned>) {
+    match &spec.tune {
+        Some(tune) => {
+            let (o, t) = tune_point(ev, inner, worker, tune, point, stop);
+            (o, Some(t))
+        }
+        None => (ev.evaluate(worker, &point.index.to_string(), &point.settings), None),
+    }
+}
+
 /// The bytes of a streamed table, after cutting off a torn last line (a process killed
 /// mid-write) in the file itself, so that rows appended next start on a line of their own;
 /// `what` names the operation in an I/O error ("resume from the sweep table").
@@ -299,13 +322,7 @@ pub fn run_sweep(
     let mut interrupted = false;
     let mut build_time = 0.0;
     let mut write_result: Result<()> = Ok(());
-    let evaluate = |worker: &mut Worker, p: &&Point| match &spec.tune {
-        Some(tune) => {
-            let (o, t) = tune_point(&ev, &inner, worker, tune, p, stop);
-            (o, Some(t))
-        }
-        None => (ev.evaluate(worker, &p.index.to_string(), &p.settings), None),
-    };
+    let evaluate = |worker: &mut Worker, p: &&Point| evaluate_point(&ev, &inner, worker, spec, p, stop);
     evaluate_streamed(&pool, &todo, stop, evaluate, |k, (o, tuned): (Outcome, Option<Tuned>)| {
         if o.interrupted {
             interrupted = true;

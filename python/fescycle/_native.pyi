@@ -1,0 +1,78 @@
+"""Typed signatures of the native module (PyO3, python/src/lib.rs)."""
+
+from os import PathLike
+from typing import Optional, Sequence, Union
+
+_Path = Union[str, PathLike[str]]
+_Value = Union[float, int, bool, str]
+
+class FescycleError(Exception):
+    """A bad scenario, experiment or parameter set, a missing FMU, a failed FMU call; the
+    message names the file, variable or value."""
+
+def run(
+    scenario: str,
+    overrides: dict[str, _Value],
+    out_dir: _Path,
+    stop_time: Optional[float] = None,
+    fmu_dir: Optional[_Path] = None,
+) -> str:
+    """Build and run; writes results.csv and summary.json in out_dir; returns the summary JSON."""
+
+def validate(
+    scenario: str, overrides: dict[str, _Value], stop_time: Optional[float] = None, fmu_dir: Optional[_Path] = None
+) -> None: ...
+def batch(
+    scenario: str, params: _Path, out: _Path, jobs: Optional[int] = None, fmu_dir: Optional[_Path] = None
+) -> tuple[int, int, int, int, float]:
+    """(total, skipped, ran, failed, wall_time_s)."""
+
+def optimize_local(
+    experiment: str,
+    out: _Path,
+    jobs: Optional[int] = None,
+    generations: Optional[int] = None,
+    fmu_dir: Optional[_Path] = None,
+) -> tuple[int, int, float, Optional[float]]:
+    """`fescycle optimize`: (generations, evaluations, wall_time_s, final hypervolume)."""
+
+def sweep_local(
+    experiment: str, out: _Path, jobs: Optional[int] = None, fmu_dir: Optional[_Path] = None
+) -> tuple[int, int, int, float]:
+    """`fescycle sweep`: (points, ran, failed, wall_time_s)."""
+
+def hypervolume(points: Sequence[Sequence[float]], reference: Sequence[float]) -> float: ...
+def non_dominated(points: Sequence[Sequence[float]]) -> list[int]: ...
+def shipped() -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """(scenarios, experiments), each a list of (name, file)."""
+
+class SweepPlan:
+    def __init__(self, experiment: str, fmu_dir: Optional[_Path] = None, check: bool = True) -> None: ...
+    @property
+    def header(self) -> list[str]: ...
+    @property
+    def cells(self) -> list[list[str]]: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def fingerprint(self) -> str: ...
+    def __len__(self) -> int: ...
+    def evaluate(self, indices: Sequence[int]) -> list[list[str]]: ...
+
+class Problem:
+    def __init__(
+        self, experiment: str, fmu_dir: Optional[_Path] = None, stop_time: Optional[float] = None, check: bool = True
+    ) -> None: ...
+    @property
+    def variables(self) -> list[tuple[str, float, float]]: ...
+    @property
+    def objectives(self) -> list[str]: ...
+    @property
+    def constraints(self) -> list[tuple[str, Optional[float], Optional[float]]]: ...
+    @property
+    def reference_point(self) -> Optional[list[float]]: ...
+    @property
+    def budget(self) -> tuple[int, int, int]: ...
+    def evaluate(
+        self, xs: Sequence[Sequence[float]]
+    ) -> list[tuple[Optional[list[float]], list[float], Optional[str]]]: ...
