@@ -142,7 +142,12 @@ def test_ctrl_c_stops_a_run_and_keeps_its_rows(tmp_path):
     import time
 
     out = tmp_path / "run"
-    code = f"import fescycle; fescycle.run('ch4.5.2', stop_time=5000.0, out_dir={str(out)!r})"
+    # Python's own Ctrl-C handler, also where the test runs with SIGINT ignored (a background
+    # job of a non-interactive shell starts so, and Python then installs no handler)
+    code = (
+        "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); import fescycle; "
+        f"fescycle.run('ch4.5.2', stop_time=5000.0, out_dir={str(out)!r})"
+    )
     p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
     while not (out / "results.csv").is_file() or (out / "results.csv").stat().st_size < 10000:
