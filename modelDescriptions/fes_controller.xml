@@ -24,8 +24,8 @@
       <Integer start="2" min="1" max="2"/>
     </ScalarVariable>
     <!-- 3 -->
-    <ScalarVariable name="law" valueReference="2" causality="parameter" variability="fixed" description="1 PID (eq. 3.1, derivative filter, anti-windup), 2 Mamdani PD-like fuzzy (Tables 3.1/4.4)">
-      <Integer start="2" min="1" max="2"/>
+    <ScalarVariable name="law" valueReference="2" causality="parameter" variability="fixed" description="1 PID (eq. 3.1, derivative filter, anti-windup), 2 Mamdani PD-like fuzzy (Tables 3.1/4.4), 3 learned pattern of crank angle and error (pattern_base_k + pattern_gain_k * e, not in the thesis)">
+      <Integer start="2" min="1" max="3"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="cadence_reference" valueReference="3" causality="parameter" variability="tunable" description="Cadence reference (35 rpm); also the reference of the crank clutch logics">
@@ -180,134 +180,230 @@
       <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- 42 -->
+    <ScalarVariable name="pattern_base_1" valueReference="41" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 0 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="pattern_base_2" valueReference="42" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="pattern_base_3" valueReference="43" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 60 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="pattern_base_4" valueReference="44" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 90 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="pattern_base_5" valueReference="45" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 120 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="pattern_base_6" valueReference="46" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 150 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="pattern_base_7" valueReference="47" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 180 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="pattern_base_8" valueReference="48" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 210 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="pattern_base_9" valueReference="49" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 240 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="pattern_base_10" valueReference="50" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 270 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="pattern_base_11" valueReference="51" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 300 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="pattern_base_12" valueReference="52" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 330 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+      <Real start="0" unit="us" min="-2000" max="2000"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="pattern_gain_1" valueReference="53" causality="parameter" variability="fixed" description="law 3: pattern gain at 0 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="pattern_gain_2" valueReference="54" causality="parameter" variability="fixed" description="law 3: pattern gain at 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="pattern_gain_3" valueReference="55" causality="parameter" variability="fixed" description="law 3: pattern gain at 60 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="pattern_gain_4" valueReference="56" causality="parameter" variability="fixed" description="law 3: pattern gain at 90 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="pattern_gain_5" valueReference="57" causality="parameter" variability="fixed" description="law 3: pattern gain at 120 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="pattern_gain_6" valueReference="58" causality="parameter" variability="fixed" description="law 3: pattern gain at 150 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="pattern_gain_7" valueReference="59" causality="parameter" variability="fixed" description="law 3: pattern gain at 180 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="pattern_gain_8" valueReference="60" causality="parameter" variability="fixed" description="law 3: pattern gain at 210 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="pattern_gain_9" valueReference="61" causality="parameter" variability="fixed" description="law 3: pattern gain at 240 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="pattern_gain_10" valueReference="62" causality="parameter" variability="fixed" description="law 3: pattern gain at 270 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="pattern_gain_11" valueReference="63" causality="parameter" variability="fixed" description="law 3: pattern gain at 300 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="pattern_gain_12" valueReference="64" causality="parameter" variability="fixed" description="law 3: pattern gain at 330 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+      <Real start="0" min="-100" max="100"/>
+    </ScalarVariable>
+    <!-- 66 -->
     <ScalarVariable name="crank_angle" valueReference="200" causality="input" variability="continuous" description="Crank angle (any value; wrapped internally). Right leg's own angle; left = +180 deg">
       <Real start="1.9198621771937625" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 43 -->
+    <!-- 67 -->
     <ScalarVariable name="crank_speed" valueReference="201" causality="input" variability="continuous" description="Crank speed">
       <Real start="0" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 44 -->
+    <!-- 68 -->
     <ScalarVariable name="flywheel_speed" valueReference="202" causality="input" variability="continuous" description="Flywheel speed (its own, not referred); multiplied by favsf before comparison">
       <Real start="0" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 69 -->
     <ScalarVariable name="right_knee_angle" valueReference="203" causality="input" variability="continuous" description="Right knee flexion angle">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 70 -->
     <ScalarVariable name="left_knee_angle" valueReference="204" causality="input" variability="continuous" description="Left knee flexion angle">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 71 -->
     <ScalarVariable name="right_knee_speed" valueReference="205" causality="input" variability="continuous" description="Right knee flexion speed">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 72 -->
     <ScalarVariable name="left_knee_speed" valueReference="206" causality="input" variability="continuous" description="Left knee flexion speed">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 73 -->
     <ScalarVariable name="right_knee_reference" valueReference="207" causality="input" variability="continuous" description="Right knee reference angle (reference_mode 1)">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 74 -->
     <ScalarVariable name="left_knee_reference" valueReference="208" causality="input" variability="continuous" description="Left knee reference angle (reference_mode 1)">
       <Real start="0" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 75 -->
     <ScalarVariable name="cadence_reference_signal" valueReference="209" causality="input" variability="continuous" description="Cadence reference used when cadence_reference_from_input">
       <Real start="3.665191429188092" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 76 -->
     <ScalarVariable name="right_pulse_width" valueReference="300" causality="output" variability="continuous" description="Right quadriceps pulse width, saturated to [0, pulse_width_max]">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 77 -->
     <ScalarVariable name="left_pulse_width" valueReference="301" causality="output" variability="continuous" description="Left quadriceps pulse width, saturated to [0, pulse_width_max]">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 78 -->
     <ScalarVariable name="clutch_command" valueReference="302" causality="output" variability="discrete" description="Clutch engage command (after threshold, activation time, hysteresis, dwell)">
       <Boolean/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 79 -->
     <ScalarVariable name="right_phase" valueReference="303" causality="output" variability="discrete" description="Right leg phase: 0 rest, 1 push, 2 resist">
       <Integer/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 80 -->
     <ScalarVariable name="left_phase" valueReference="304" causality="output" variability="discrete" description="Left leg phase: 0 rest, 1 push, 2 resist">
       <Integer/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 81 -->
     <ScalarVariable name="clutch_decision" valueReference="305" causality="output" variability="continuous" description="Clutch logic decision value before the threshold (0..1; Boolean logic 0 or 1)">
       <Real/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 82 -->
     <ScalarVariable name="cadence_error" valueReference="306" causality="output" variability="continuous" description="Cadence reference - crank speed (positive = too slow)">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 83 -->
     <ScalarVariable name="right_tracking_error" valueReference="307" causality="output" variability="continuous" description="Right knee angle - reference (positive = more flexed than the reference)">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 84 -->
     <ScalarVariable name="left_tracking_error" valueReference="308" causality="output" variability="continuous" description="Left knee angle - reference (positive = more flexed than the reference)">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 85 -->
     <ScalarVariable name="flywheel_speed_scaled" valueReference="309" causality="output" variability="continuous" description="favsf * flywheel_speed, as the clutch logic compares it">
       <Real unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 86 -->
     <ScalarVariable name="clutch_active" valueReference="310" causality="output" variability="discrete" description="The clutch logic is past clutch_activation_time">
       <Boolean/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 87 -->
     <ScalarVariable name="controller_ticks" valueReference="311" causality="output" variability="discrete" description="Controller ticks run since the start (tick 0 at the start time)">
       <Integer/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 88 -->
     <ScalarVariable name="right_unsaturated_pulse_width" valueReference="312" causality="output" variability="continuous" description="Right law output before saturation (0 at rest)">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 89 -->
     <ScalarVariable name="left_unsaturated_pulse_width" valueReference="313" causality="output" variability="continuous" description="Left law output before saturation (0 at rest)">
       <Real unit="us"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 43 51"/>
-      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 45 49"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 46 50"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 44"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 67 75"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 73"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 70 74"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 68"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -24,7 +24,8 @@
 
 use crate::clutch::{self, ClutchLogic, ClutchSets, RuleTable};
 use crate::fuzzy::{Mamdani, Sugeno};
-use crate::phases::{Leg, Phase, PhasePlan, Window};
+use crate::pattern::Pattern;
+use crate::phases::{own_angle, Leg, Phase, PhasePlan, Window};
 use crate::stimulation::{pd_fuzzy_system, ErrorRate, FuzzyGains, Pid, PidGains, TABLE_4_4};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -51,6 +52,8 @@ impl fmi2_export::Bind<i32> for ReferenceMode {
 pub enum Law {
     Pid = 1,
     Fuzzy = 2,
+    /// A learned pattern of crank angle and error ([`crate::pattern`]; not in the thesis).
+    Pattern = 3,
 }
 
 impl fmi2_export::Bind<i32> for Law {
@@ -58,7 +61,8 @@ impl fmi2_export::Bind<i32> for Law {
         match v {
             1 => Ok(Law::Pid),
             2 => Ok(Law::Fuzzy),
-            _ => Err("must be 1 (pid) or 2 (fuzzy)".into()),
+            3 => Ok(Law::Pattern),
+            _ => Err("must be 1 (pid), 2 (fuzzy) or 3 (pattern)".into()),
         }
     }
 }
@@ -106,6 +110,8 @@ pub struct ControllerParams {
     /// The diagonal of Tables 4.5 and 3.2: as printed, or by the speed difference (the
     /// thesis's principle; the default). See [`crate::clutch`].
     pub clutch_rule_table: RuleTable,
+    /// The curves of `law = 3` ([`crate::pattern`]); all 0 by default (no stimulation).
+    pub pattern: Pattern,
 }
 
 impl Default for ControllerParams {
@@ -135,6 +141,7 @@ impl Default for ControllerParams {
             clutch_hysteresis: 0.0,
             clutch_sets: ClutchSets::default(),
             clutch_rule_table: RuleTable::Principle,
+            pattern: Pattern::default(),
         }
     }
 }
@@ -162,6 +169,7 @@ impl ControllerParams {
         self.push_fuzzy.validate("")?;
         self.resist_fuzzy.validate("resist_")?;
         self.push_pid.validate("push_")?;
+        self.pattern.validate()?;
         self.resist_pid.validate("resist_")?;
         let tf = self.derivative_filter_time;
         check("derivative_filter_time", tf, tf >= 0.0, ">= 0 s")?;
@@ -341,14 +349,24 @@ impl Controller {
             .to_degrees();
             let st = &mut self.legs[i];
             let de = st.rate.update(e, ts, p.derivative_filter_time);
-            let phase = plan.leg_phase(inp.crank_angle, leg);
+            let mut phase = plan.leg_phase(inp.crank_angle, leg);
+            if p.law == Law::Pattern {
+                // No windows: the pattern decides where it stimulates.
+                let u = p.pattern.unsaturated(own_angle(inp.crank_angle, leg), e);
+                let pw = u.clamp(0.0, p.pulse_width_max);
+                phase = if pw > 0.0 { Phase::Push } else { Phase::Rest };
+                out.phase[i] = phase;
+                out.unsaturated_pulse_width[i] = u;
+                out.pulse_width[i] = pw;
+                continue;
+            }
             // Resist: braking error (see module docs).
             let sign = match p.reference_mode {
                 ReferenceMode::KneeTrajectory => 1.0,
                 ReferenceMode::Cadence => -1.0,
             };
             let u = match (phase, p.law) {
-                (Phase::Rest, _) => 0.0,
+                (Phase::Rest, _) | (_, Law::Pattern) => 0.0,
                 (Phase::Push, Law::Fuzzy) => p.push_fuzzy.apply(&self.flc, e, de),
                 (Phase::Resist, Law::Fuzzy) => p.resist_fuzzy.apply(&self.flc, sign * e, sign * de),
                 (Phase::Push, Law::Pid) => st.push_pid.update(&p.push_pid, e, de, ts, 0.0, p.pulse_width_max).1,
@@ -419,6 +437,44 @@ mod tests {
 
     fn cadence_inputs(crank_speed: f64, fly: f64) -> Inputs {
         Inputs { crank_angle: 1.0, crank_speed, flywheel_speed: fly, ..Inputs::default() }
+    }
+
+    #[test]
+    fn pattern_law_follows_each_legs_own_angle_and_the_error() {
+        use crate::pattern::NODES;
+        let mut pattern = Pattern::default();
+        for k in 0..NODES {
+            pattern.base[k] = if k < 6 { 150.0 } else { -50.0 }; // 0..150 deg: 150 us
+            pattern.gain[k] = 2.0;
+        }
+        let p = ControllerParams { law: Law::Pattern, clutch_logic: ClutchLogic::Off, pattern, ..Default::default() };
+        let mut c = Controller::new(p, 0.0).unwrap();
+        // Crank at 60 deg, 30 rpm against 35: e = 5 rpm = 30 deg/s. Right at 60 deg (base
+        // 150), left at 240 deg (base -50): 150 + 60 and max(0, -50 + 60).
+        let mut inp = cadence_inputs(30.0 * PI / 30.0, 0.0);
+        inp.crank_angle = 60f64.to_radians();
+        let o = *c.tick(&inp);
+        assert_abs_diff_eq!(o.pulse_width[0], 210.0, epsilon = 1e-9);
+        assert_abs_diff_eq!(o.pulse_width[1], 10.0, epsilon = 1e-9);
+        assert_eq!(o.phase, [Phase::Push, Phase::Push]);
+        // At 35 rpm (e = 0), crank at 100 deg: right 150 us although push_end is 122 deg (the
+        // windows play no part); left at 280 deg: -50 us, so 0 and rest.
+        inp.crank_speed = 35.0 * PI / 30.0;
+        inp.crank_angle = 100f64.to_radians();
+        let o = *c.tick(&inp);
+        assert_abs_diff_eq!(o.pulse_width[0], 150.0, epsilon = 1e-9);
+        assert_eq!(o.pulse_width[1], 0.0);
+        assert_eq!(o.phase, [Phase::Push, Phase::Rest]);
+        // Interpolation between nodes, and across 360 deg: right at 160 deg (150 -> -50 over
+        // 150..180 deg), left at 340 deg (-50 -> 150 over 330..360 deg).
+        inp.crank_angle = 160f64.to_radians();
+        let o = *c.tick(&inp);
+        assert_abs_diff_eq!(o.pulse_width[0], 150.0 - 200.0 / 3.0, epsilon = 1e-9);
+        assert_abs_diff_eq!(o.pulse_width[1], -50.0 + 200.0 / 3.0, epsilon = 1e-9);
+        // Saturation at pulse_width_max.
+        inp.crank_speed = 0.0;
+        let o = *c.tick(&inp);
+        assert_eq!(o.pulse_width[0], p.pulse_width_max);
     }
 
     #[test]

@@ -19,8 +19,8 @@ fmi2_export::fmu_variables! {
         0 sample_period: Real = 0.005, unit = "s", min = 1e-4, max = 1.0 => sample_period;
         /// 1 knee trajectory (chapter 3, inputs right/left_knee_reference), 2 cadence (chapters 4-6)
         1 reference_mode: Integer = 2, min = 1.0, max = 2.0 => reference_mode;
-        /// 1 PID (eq. 3.1, derivative filter, anti-windup), 2 Mamdani PD-like fuzzy (Tables 3.1/4.4)
-        2 law: Integer = 2, min = 1.0, max = 2.0 => law;
+        /// 1 PID (eq. 3.1, derivative filter, anti-windup), 2 Mamdani PD-like fuzzy (Tables 3.1/4.4), 3 learned pattern of crank angle and error (pattern_base_k + pattern_gain_k * e, not in the thesis)
+        2 law: Integer = 2, min = 1.0, max = 3.0 => law;
         /// Cadence reference (35 rpm); also the reference of the crank clutch logics
         3 cadence_reference: Real = 35.0 * RPM, unit = "rad/s", tunable, display = "rpm", min = 0.0, max = 100.0 => cadence_reference;
         /// Pulse widths are saturated to [0, pulse_width_max]
@@ -97,6 +97,54 @@ fmi2_export::fmu_variables! {
         39 cadence_reference_from_input: Boolean = false => cadence_reference_from_input;
         /// Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set): 0 Off as printed, 1 decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)
         40 clutch_rule_table: Integer = 1, min = 0.0, max = 1.0 => clutch_rule_table;
+        /// law 3: pattern base pulse width at 0 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        41 pattern_base_1: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[0];
+        /// law 3: pattern base pulse width at 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        42 pattern_base_2: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[1];
+        /// law 3: pattern base pulse width at 60 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        43 pattern_base_3: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[2];
+        /// law 3: pattern base pulse width at 90 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        44 pattern_base_4: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[3];
+        /// law 3: pattern base pulse width at 120 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        45 pattern_base_5: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[4];
+        /// law 3: pattern base pulse width at 150 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        46 pattern_base_6: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[5];
+        /// law 3: pattern base pulse width at 180 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        47 pattern_base_7: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[6];
+        /// law 3: pattern base pulse width at 210 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        48 pattern_base_8: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[7];
+        /// law 3: pattern base pulse width at 240 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        49 pattern_base_9: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[8];
+        /// law 3: pattern base pulse width at 270 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        50 pattern_base_10: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[9];
+        /// law 3: pattern base pulse width at 300 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        51 pattern_base_11: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[10];
+        /// law 3: pattern base pulse width at 330 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        52 pattern_base_12: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[11];
+        /// law 3: pattern gain at 0 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        53 pattern_gain_1: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[0];
+        /// law 3: pattern gain at 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        54 pattern_gain_2: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[1];
+        /// law 3: pattern gain at 60 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        55 pattern_gain_3: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[2];
+        /// law 3: pattern gain at 90 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        56 pattern_gain_4: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[3];
+        /// law 3: pattern gain at 120 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        57 pattern_gain_5: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[4];
+        /// law 3: pattern gain at 150 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        58 pattern_gain_6: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[5];
+        /// law 3: pattern gain at 180 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        59 pattern_gain_7: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[6];
+        /// law 3: pattern gain at 210 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        60 pattern_gain_8: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[7];
+        /// law 3: pattern gain at 240 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        61 pattern_gain_9: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[8];
+        /// law 3: pattern gain at 270 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        62 pattern_gain_10: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[9];
+        /// law 3: pattern gain at 300 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        63 pattern_gain_11: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[10];
+        /// law 3: pattern gain at 330 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        64 pattern_gain_12: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[11];
     }
     inputs -> Inputs {
         /// Crank angle (any value; wrapped internally). Right leg's own angle; left = +180 deg

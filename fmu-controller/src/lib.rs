@@ -5,6 +5,7 @@
 //!   Mamdani and Sugeno inference);
 //! - [`stimulation`]: PID (eq. 3.1) and the PD-like Mamdani law (Tables 3.1, 4.4);
 //! - [`phases`]: push / resist / rest windows on each leg's own crank angle;
+//! - [`pattern`]: `law = 3`, a learned pattern of crank angle and error (issue 16);
 //! - [`clutch`]: Boolean and Sugeno clutch logics (Tables 3.2, 4.5);
 //! - [`controller`]: parameters, the sampled controller tying them together;
 //! - [`fmu`]: the FMI 2.0 adapter.
@@ -13,6 +14,7 @@ pub mod clutch;
 pub mod controller;
 pub mod fmu;
 pub mod fuzzy;
+pub mod pattern;
 pub mod phases;
 pub(crate) mod serde_arr;
 pub mod stimulation;

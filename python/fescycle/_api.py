@@ -108,8 +108,9 @@ def batch(
     ``params`` is a CSV file (a header of ``instance.variable`` columns, optionally ``id``), a
     DataFrame with such columns, or a list of dicts. Values are written as in scenario files
     (``35``, ``"35 rpm"``, ``true``); an empty cell keeps the scenario's value. The result has
-    one row per set: ``id``, the values as given, ``status`` (``ok`` or the failed run's error
-    message), ``wall_time_s`` and every metric. With ``out`` the table is streamed there and
+    one row per set, in the order of the sets (the file ``out`` in the order they finished):
+    ``id``, the values as given, ``status`` (``ok`` or the failed run's error message),
+    ``wall_time_s`` and every metric. With ``out`` the table is streamed there and
     a rerun skips the ids already in it; the file and header are checked (unknown instance,
     empty or malformed file) before any run starts.
     """
@@ -127,7 +128,12 @@ def batch(
             frame.to_csv(params_file, index=False, quoting=csv.QUOTE_MINIMAL)
         out_file = Path(out) if out is not None else tmp / "results.csv"
         _native.batch(os.fspath(scenario), os.fspath(params_file), os.fspath(out_file), jobs, _opt(fmu_dir))
-        return pd.read_csv(out_file, dtype={"id": str, "status": str}, keep_default_na=False, na_values=[""])
+        table = pd.read_csv(out_file, dtype={"id": str, "status": str}, keep_default_na=False, na_values=[""])
+        # The file holds the rows as they finished; the table is in the order of the sets.
+        given = pd.read_csv(params_file, dtype=str, keep_default_na=False)
+        ids = list(given["id"]) if "id" in given.columns else [str(k + 1) for k in range(len(given))]
+        rank = {i: k for k, i in enumerate(ids)}
+        return table.sort_values("id", key=lambda c: c.map(rank), kind="stable").reset_index(drop=True)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -1,7 +1,7 @@
 """Typed signatures of the native module (PyO3, python/src/lib.rs)."""
 
 from os import PathLike
-from typing import Optional, Sequence, Union
+from typing import Mapping, Optional, Sequence, Union
 
 _Path = Union[str, PathLike[str]]
 _Value = Union[float, int, bool, str]
@@ -76,3 +76,35 @@ class Problem:
     def evaluate(
         self, xs: Sequence[Sequence[float]]
     ) -> list[tuple[Optional[list[float]], list[float], Optional[str]]]: ...
+
+class VecEnv:
+    """N systems of one scenario stepped together (``fescycle.gym``): ``actions`` are inputs
+    the program drives (their connections cut), ``observations`` recorded variables read after
+    every ``steps_per_action`` communication steps; every call runs all N in parallel."""
+
+    def __init__(
+        self,
+        scenario: str,
+        n: int,
+        actions: Sequence[str],
+        observations: Sequence[str],
+        steps_per_action: int = 10,
+        stop_time: Optional[float] = None,
+        jobs: Optional[int] = None,
+        fmu_dir: Optional[_Path] = None,
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    @property
+    def actions(self) -> list[str]: ...
+    @property
+    def observations(self) -> list[str]: ...
+    @property
+    def action_period(self) -> float: ...
+    @property
+    def max_actions(self) -> int: ...
+    def reset(
+        self, i: Optional[int] = None, overrides: Union[None, Mapping[str, _Value], Sequence[Mapping[str, _Value]]] = None
+    ) -> list[float]:
+        """fmi2Reset, overrides, external inputs 0, initialise; the reset systems' observations."""
+    def step(self, actions: Sequence[float], active: Optional[Sequence[bool]] = None) -> tuple[list[float], list[bool]]:
+        """One action per system (flattened N x actions); (observations, done)."""

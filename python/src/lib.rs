@@ -13,6 +13,8 @@
 // Errors carry file, line, key and log lines; they are cold paths, so their size is fine.
 #![allow(clippy::result_large_err)]
 
+mod env;
+
 use fescycle::paths;
 use fescycle::run::{run_system, RunOptions};
 use fescycle::scenario::{ParamValue, Scenario};
@@ -478,5 +480,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shipped, m)?)?;
     m.add_class::<SweepPlan>()?;
     m.add_class::<Problem>()?;
+    m.add_class::<env::VecEnv>()?;
     Ok(())
 }

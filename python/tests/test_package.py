@@ -91,7 +91,7 @@ def test_batch_reports_each_set_and_keeps_going(tmp_path):
     ]
     out = tmp_path / "results.csv"
     t = fescycle.batch("ch4.5.2", sets, out, jobs=2)
-    assert list(t["id"]) == ["a", "b", "bad"] or sorted(t["id"]) == ["a", "b", "bad"]
+    assert list(t["id"]) == ["a", "b", "bad"], "the table is in the order of the sets"
     by = t.set_index("id")
     assert by.loc["a", "status"] == "ok" and by.loc["b", "status"] == "ok"
     assert "gear_ratio" in by.loc["bad", "status"]
@@ -101,7 +101,10 @@ def test_batch_reports_each_set_and_keeps_going(tmp_path):
     assert by.loc["a", "cadence_rmse_rpm"] == pytest.approx(r.metrics["cadence_rmse_rpm"], rel=1e-9)
     # a rerun resumes: nothing to run, the same table
     again = fescycle.batch("ch4.5.2", sets, out)
-    assert sorted(again["id"]) == ["a", "b", "bad"]
+    assert list(again["id"]) == ["a", "b", "bad"]
+    # without ids, a set's id is its row number and the table follows the rows
+    t = fescycle.batch("ch4.5.2", [{"bike.gear_ratio": g} for g in (1.2, 0.7, 0.83, 1.0)], jobs=2)
+    assert list(t["id"]) == ["1", "2", "3", "4"] and list(t["bike.gear_ratio"]) == [1.2, 0.7, 0.83, 1.0]
 
 
 @pytest.mark.parametrize(

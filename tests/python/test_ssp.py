@@ -30,6 +30,8 @@ from harness import REPO, probe_fmu_file, read_results, run_fescycle
 TOL = 1e-9
 SCHEMA_DIR = Path(__import__("fmpy").__file__).parent / "ssp" / "schema"
 CH452 = (REPO / "orchestrator" / "scenarios" / "ch4.5.2.toml").read_text()
+# The learned controller (fes_controller law 3, issue 16) replays in FMPy like the thesis's.
+LEARNED = (REPO / "orchestrator" / "scenarios" / "learned-pattern.toml").read_text()
 COMPARED = ["bike.crank_speed", "bike.crank_angle", "controller.right_pulse_width", "controller.left_pulse_width", "bike.clutch_engaged"]
 
 
@@ -243,10 +245,11 @@ def fmpy_parameter_set(ssp: Path):
     return ps
 
 
-def test_fmpy_simulate_ssp_runs_the_exported_thesis_system_as_fescycle_does(tmp_path):
+@pytest.mark.parametrize("scenario", [CH452, LEARNED], ids=["ch4.5.2", "learned-pattern"])
+def test_fmpy_simulate_ssp_runs_the_exported_thesis_system_as_fescycle_does(tmp_path, scenario):
     from fmpy.ssp.simulation import simulate_ssp
 
-    text = with_simulation(CH452, algorithm="jacobi", initialization="zero-inputs")
+    text = with_simulation(scenario, algorithm="jacobi", initialization="zero-inputs")
     ours, ssp = fescycle_and_ssp(tmp_path, text, "zero_inputs")
     steps = len(ours["time"]) - 1
     theirs = simulate_ssp(str(ssp), stop_time=float(ours["time"][-1]), step_size=0.005, parameter_set=fmpy_parameter_set(ssp))

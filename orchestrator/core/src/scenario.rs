@@ -236,6 +236,10 @@ pub struct Scenario {
     /// The extracted files of an `.ssp` archive this scenario was read from (its FMUs and
     /// tables), kept while the scenario (or a clone) exists.
     pub resources: Option<std::sync::Arc<tempfile::TempDir>>,
+    /// Inputs a program drives step by step ([`crate::system::System::set_external`]), such
+    /// as a learning agent's stimulation commands; set in code, not in scenario files. Each
+    /// must be an unconnected Real, Integer or Boolean input; it holds 0 until set.
+    pub external: Vec<VarRef>,
 }
 
 // ----- raw TOML shape -----
@@ -896,6 +900,7 @@ impl Scenario {
             record,
             metrics,
             resources: None,
+            external: Vec::new(),
         })
     }
 

@@ -499,6 +499,7 @@ impl Reader {
             record,
             metrics,
             resources: extracted,
+            external: Vec::new(),
         })
     }
 

@@ -85,7 +85,7 @@ impl Models {
                 let (fmu, info) = match loaded.get(&key) {
                     Some(x) => x.clone(),
                     None => {
-                        let fmu = Fmu::open(&path)?;
+                        let fmu = open_shared(&path, &key)?;
                         let info = Arc::new(fmu.info().clone());
                         m.fmus.push(fmu.clone());
                         loaded.insert(key, (fmu.clone(), info.clone()));
@@ -135,6 +135,28 @@ impl Models {
     }
 }
 
+/// An FMU archive opened once per process while any system uses it: systems built from the
+/// same file (unchanged since: same length and modification time) share its extracted folder
+/// and loaded library, each with its own instances (our FMUs and FMI 2.0 allow several
+/// instances of one loaded library). N systems of one scenario (a vectorised learning
+/// environment, the workers of a sweep) so cost one unzip and one `dlopen` per FMU, not N.
+fn open_shared(path: &Path, key: &Path) -> Result<Arc<Fmu>> {
+    use std::sync::{Mutex, OnceLock, Weak};
+    type Key = (PathBuf, u64, Option<std::time::SystemTime>);
+    static OPEN: OnceLock<Mutex<HashMap<Key, Weak<Fmu>>>> = OnceLock::new();
+    let meta = std::fs::metadata(path).ok();
+    let k: Key = (key.to_path_buf(), meta.as_ref().map(|m| m.len()).unwrap_or(0), meta.and_then(|m| m.modified().ok()));
+    let open = OPEN.get_or_init(|| Mutex::new(HashMap::new()));
+    let mut map = open.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(fmu) = map.get(&k).and_then(Weak::upgrade) {
+        return Ok(fmu);
+    }
+    let fmu = Fmu::open(path)?;
+    map.retain(|_, w| w.strong_count() > 0);
+    map.insert(k, Arc::downgrade(&fmu));
+    Ok(fmu)
+}
+
 // ----- 1. resolve: every name of the scenario -----
 
 /// Where an input's value comes from, before the store is laid out.
@@ -165,6 +187,8 @@ struct Plan {
     /// (instance, type, value reference) of each recorded column.
     record: Vec<(usize, VarType, u32)>,
     columns: Vec<Column>,
+    /// (`instance.variable`, slot in the table values) of each external input.
+    externals: Vec<(String, usize)>,
 }
 
 #[derive(Default)]
@@ -205,6 +229,7 @@ impl Plan {
             init_edges: Vec::new(),
             record: Vec::new(),
             columns: Vec::new(),
+            externals: Vec::new(),
         }
     }
 
@@ -221,6 +246,9 @@ impl Plan {
         }
         for decl in &scenario.inputs {
             plan.table(scenario, models, decl, &mut set_by)?;
+        }
+        for r in &scenario.external {
+            plan.external(scenario, models, r, &mut set_by)?;
         }
         for r in &scenario.record.variables {
             plan.recorded(scenario, models, r)?;
@@ -379,6 +407,31 @@ impl Plan {
         }
         self.needs.add(fi, fv.ty, fv.vr);
         self.inputs.push((ti, tv, PendingSrc::Signal(fi, fv.ty, fv.vr)));
+        Ok(())
+    }
+
+    /// An external input: a slot after the tables' values that no table writes, set by the
+    /// program ([`System::set_external`]) and applied like a table column.
+    fn external(&mut self, scenario: &Scenario, models: &Models, r: &crate::scenario::VarRef, set_by: &mut HashMap<(usize, u32), String>) -> Result<()> {
+        let (ti, tv) = models.var(scenario, r)?;
+        if tv.causality != Causality::Input {
+            return Err(Error::Causality {
+                at: r.at.clone(),
+                variable: r.to_string(),
+                causality: format!("a {}", causality_name(tv.causality)),
+                why: "an external input must be an input".into(),
+            });
+        }
+        if tv.ty == VarType::String {
+            return Err(Error::Scenario { at: r.at.clone(), message: format!("{r} is a String input; external inputs are numbers") });
+        }
+        if let Some(prev) = set_by.insert((ti, tv.vr), "the program (an external input)".into()) {
+            return Err(Error::Scenario { at: r.at.clone(), message: format!("{r} is already driven by {prev}; an external input takes no other source") });
+        }
+        let slot = self.table_values;
+        self.table_values += 1;
+        self.externals.push((r.to_string(), slot));
+        self.inputs.push((ti, tv, PendingSrc::Table(slot)));
         Ok(())
     }
 
@@ -624,6 +677,8 @@ impl System {
             warning_count: warnings.len() as u64,
             warnings,
             last_run: Default::default(),
+            externals: plan.externals,
+            cursor: 0,
             scenario,
         }
     }

@@ -214,6 +214,10 @@ pub struct System {
     warnings: Vec<String>,
     warning_count: u64,
     last_run: RunStats,
+    /// (`instance.variable`, slot in `table_values`) of each external input.
+    externals: Vec<(String, usize)>,
+    /// The next communication point of interactive stepping ([`System::advance`]).
+    cursor: u64,
 }
 
 impl System {

@@ -249,6 +249,82 @@ impl System {
         }
     }
 
+    // ----- interactive stepping: a program in the loop (a learning environment) -----
+
+    /// Start interactive stepping at the start time: initialise (unless done since the build
+    /// or the last [`System::reset`]); then [`System::advance`] steps, with
+    /// [`System::set_external`] and [`System::sample`] between the calls.
+    pub fn begin(&mut self) -> Result<()> {
+        if !self.initialized {
+            self.initialize()?;
+        }
+        self.cursor = 0;
+        self.terminating = None;
+        Ok(())
+    }
+
+    /// Take up to `n` communication steps from the current point (never past the stop
+    /// time, nor past an instance's request to terminate); returns the steps taken. No
+    /// observer is called and nothing is allocated.
+    pub fn advance(&mut self, n: u64) -> Result<u64> {
+        if !self.initialized {
+            self.begin()?;
+        }
+        let mut taken = 0;
+        while taken < n && self.cursor < self.scenario.steps && self.terminating.is_none() {
+            let k = self.cursor;
+            self.step(self.time_at(k), self.step_size_at(k))?;
+            self.cursor += 1;
+            taken += 1;
+        }
+        Ok(taken)
+    }
+
+    /// Whether interactive stepping reached the stop time or an instance asked to terminate.
+    pub fn finished(&self) -> bool {
+        self.cursor >= self.scenario.steps || self.terminating.is_some()
+    }
+
+    /// The time of the current communication point of interactive stepping.
+    pub fn now(&self) -> f64 {
+        self.time_at(self.cursor)
+    }
+
+    /// The current values of the recorded columns ([`System::columns`]; Integer and Boolean
+    /// as numbers, String columns NaN).
+    pub fn sample(&mut self) -> &[f64] {
+        self.fill_row();
+        &self.row
+    }
+
+    /// The index of a recorded column by name (`instance.variable`).
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c.name == name)
+    }
+
+    /// The index of an external input ([`crate::scenario::Scenario::external`]) by name.
+    pub fn external_index(&self, name: &str) -> Option<usize> {
+        self.externals.iter().position(|(n, _)| n == name)
+    }
+
+    /// The external inputs' names, in index order.
+    pub fn external_names(&self) -> impl Iterator<Item = &str> {
+        self.externals.iter().map(|(n, _)| n.as_str())
+    }
+
+    /// Set external input `k` for the following steps (an Integer input takes the value
+    /// rounded, a Boolean one `value != 0`). A non-finite value is refused.
+    pub fn set_external(&mut self, k: usize, value: f64) -> Result<()> {
+        let Some(&(ref name, slot)) = self.externals.get(k) else {
+            return Err(Error::Tool { what: "external input", message: format!("no external input {k} (the system has {})", self.externals.len()) });
+        };
+        if !value.is_finite() {
+            return Err(Error::Tool { what: "external input", message: format!("{name} = {value}: a value must be finite") });
+        }
+        self.table_values[slot] = value;
+        Ok(())
+    }
+
     /// Initialise (unless done) and run to the stop time, giving every `record.every`-th
     /// sample (and the one at the start time) to the observers. A failure or interruption
     /// still calls `finish` on every observer, so what was recorded stays on disk.

@@ -1,0 +1,304 @@
+"""Gymnasium environments on the FES-cycling system: learn stimulation control.
+
+:class:`FesCyclingEnv` (registered as ``fescycle/FesCycling-v0``) is one system of a
+scenario (default ``ch4.5.2``: Riener quadriceps, 5 kg flywheel at R = 0.83, the thesis's
+Sugeno clutch logic) whose muscles' pulse widths are the agent's actions: the controller
+FMU's pulse-width connections are cut and the agent drives ``muscle_right.pulse_width`` and
+``muscle_left.pulse_width`` (us, in [0, ``pulse_width_max``]) every ``action_period``
+seconds; with ``clutch_action=True`` it drives ``bike.clutch_command`` too (engaged when the
+action is >= 0.5) instead of the controller's clutch logic. The controller FMU still runs and
+still gives the muscles their stimulation phases (the force-drop indicator counts stimuli per
+phase), so the fatigue bookkeeping is the thesis's.
+
+:class:`FesCyclingVectorEnv` steps N such systems per call in Rust (in parallel across
+cores), so Python's overhead is paid once per batch.
+
+**Observations** (``observations=`` picks and orders them; all float32): ``sin_crank``,
+``cos_crank`` (crank angle), ``crank_speed`` (rad/s), ``cadence_error`` (reference - cadence,
+rpm), ``right_knee_angle``, ``right_knee_speed``, ``left_knee_angle``, ``left_knee_speed``
+(rad, rad/s), ``right_fitness``, ``left_fitness`` (the vasti's fitness, 1 = rested),
+``flywheel_speed`` (rad/s), ``clutch_engaged`` (0/1); on request also ``crank_angle`` (rad)
+and ``cadence_reference`` (rad/s). ``observation_dtype=np.float64`` gives them unrounded
+(``fescycle.learn`` uses that, so its agent computes exactly what the controller FMU does).
+
+**Reward** per action, following the thesis's objectives (cadence tracking, eq. 6.1;
+stimulation cost; fatigue):
+``-((e / 10 rpm)^2 + stimulation_weight * ((pw_r + pw_l) / (2 pw_max))^2 + fatigue_weight * (fitness lost in this action))``.
+
+**Episodes** last ``episode_seconds`` (truncation); an episode terminates when the crank
+stalls (cadence below ``stall_rpm`` for ``stall_seconds``).
+
+**Subjects**: with ``randomize=True`` every reset draws, from the seeded generator, a body
+mass, a strength factor (both legs' rf and vs maximal forces), and fatigue and recovery time
+constants, uniformly within :data:`SUBJECT_RANGES`; ``subject=`` fixes them instead.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Optional, Sequence
+
+import numpy as np
+
+try:
+    import gymnasium as gym
+    from gymnasium import spaces
+except ImportError as e:  # pragma: no cover
+    raise ImportError("fescycle.gym needs gymnasium: pip install 'fescycle[gym]'") from e
+
+from . import _native
+
+RPM = 2 * math.pi / 60
+
+#: Subject parameters drawn per episode: name -> (low, high). ``strength`` scales both
+#: legs' ``rf_f_max`` (450 N) and ``vs_f_max`` (2340 N); ``t_fat`` / ``t_rec`` are the
+#: Riener fatigue and recovery time constants of both muscles (18 s / 30 s by default).
+SUBJECT_RANGES = {
+    "body_mass": (55.0, 90.0),
+    "strength": (0.75, 1.15),
+    "t_fat": (12.0, 24.0),
+    "t_rec": (20.0, 40.0),
+}
+NOMINAL_SUBJECT = {"body_mass": 70.0, "strength": 1.0, "t_fat": 18.0, "t_rec": 30.0}
+
+_SOURCES = {
+    "sin_crank": "bike.crank_angle",
+    "cos_crank": "bike.crank_angle",
+    "crank_speed": "bike.crank_speed",
+    "cadence_error": "bike.crank_speed",
+    "right_knee_angle": "bike.right_knee_angle",
+    "right_knee_speed": "bike.right_knee_speed",
+    "left_knee_angle": "bike.left_knee_angle",
+    "left_knee_speed": "bike.left_knee_speed",
+    "right_fitness": "muscle_right.vs_fitness",
+    "left_fitness": "muscle_left.vs_fitness",
+    "flywheel_speed": "bike.flywheel_speed",
+    "clutch_engaged": "bike.clutch_engaged",
+    "crank_angle": "bike.crank_angle",
+    "cadence_reference": "controller.cadence_reference",
+}
+#: The observations unless ``observations=`` says otherwise (``crank_angle``, rad in
+#: [0, 2 pi), and ``cadence_reference``, rad/s, can be asked for too).
+DEFAULT_OBSERVATIONS = tuple(o for o in _SOURCES if o not in ("crank_angle", "cadence_reference"))
+
+
+def subject_overrides(subject: dict) -> dict:
+    """The parameter overrides (``instance.variable`` -> value) of a subject."""
+    o = {"bike.body_mass": float(subject["body_mass"])}
+    for leg in ("muscle_right", "muscle_left"):
+        o[f"{leg}.rf_f_max"] = 450.0 * float(subject["strength"])
+        o[f"{leg}.vs_f_max"] = 2340.0 * float(subject["strength"])
+        o[f"{leg}.t_fat"] = float(subject["t_fat"])
+        o[f"{leg}.t_rec"] = float(subject["t_rec"])
+    return o
+
+
+def draw_subject(rng: np.random.Generator) -> dict:
+    """A subject drawn uniformly within :data:`SUBJECT_RANGES`."""
+    return {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in SUBJECT_RANGES.items()}
+
+
+class _Core:
+    """What the single and the vector environment share: the native systems, the spaces,
+    the observation and reward arithmetic (vectorised over systems)."""
+
+    def __init__(self, n, scenario, observations, cadence_reference_rpm, action_period, episode_seconds,
+                 clutch_action, pulse_width_max, stimulation_weight, fatigue_weight, stall_rpm, stall_seconds,
+                 randomize, subject, jobs, fmu_dir, observation_dtype=np.float32):
+        self.dtype = np.dtype(observation_dtype)
+        if self.dtype not in (np.float32, np.float64):
+            raise _native.FescycleError(f"observation_dtype {self.dtype}: float32 or float64")
+        unknown = [o for o in observations if o not in _SOURCES]
+        if unknown:
+            raise _native.FescycleError(f"unknown observations {unknown}; known: {', '.join(_SOURCES)}")
+        if not (action_period > 0 and episode_seconds > 0 and pulse_width_max > 0):
+            raise _native.FescycleError("action_period, episode_seconds and pulse_width_max must be positive")
+        steps = round(action_period / 0.005)
+        if steps < 1 or abs(steps * 0.005 - action_period) > 1e-9:
+            raise _native.FescycleError(f"action_period = {action_period} s must be a whole number of 5 ms communication steps")
+        self.obs_names = list(observations)
+        sources = sorted(set(_SOURCES[o] for o in self.obs_names) | {"bike.crank_speed", "muscle_right.vs_fitness", "muscle_left.vs_fitness"})
+        self.actions = ["muscle_right.pulse_width", "muscle_left.pulse_width"] + (["bike.clutch_command"] if clutch_action else [])
+        self.native = _native.VecEnv(scenario, n, self.actions, sources, steps, episode_seconds, jobs, fmu_dir)
+        self.n = n
+        self.src_index = {s: i for i, s in enumerate(sources)}
+        self.reference = cadence_reference_rpm
+        self.pw_max = pulse_width_max
+        self.w_stim = stimulation_weight
+        self.w_fat = fatigue_weight
+        self.stall_rpm = stall_rpm
+        self.stall_actions = max(1, round(stall_seconds / action_period))
+        self.randomize = randomize
+        self.subject = dict(NOMINAL_SUBJECT if subject is None else subject)
+        self.max_actions = self.native.max_actions
+        bounded = {"sin_crank": (-1, 1), "cos_crank": (-1, 1), "right_fitness": (0, 1), "left_fitness": (0, 1), "clutch_engaged": (0, 1)}
+        low = np.array([bounded.get(o, (-np.inf, np.inf))[0] for o in self.obs_names], dtype=np.float32)
+        high = np.array([bounded.get(o, (-np.inf, np.inf))[1] for o in self.obs_names], dtype=np.float32)
+        self.observation_space = spaces.Box(low.astype(self.dtype), high.astype(self.dtype), dtype=self.dtype)
+        lo = np.zeros(len(self.actions), dtype=np.float32)
+        hi = np.array([pulse_width_max, pulse_width_max] + ([1.0] if clutch_action else []), dtype=np.float32)
+        self.action_space = spaces.Box(lo, hi, dtype=np.float32)
+        self.raw = np.zeros((n, len(sources)))
+        self.stalled = np.zeros(n, dtype=int)
+        self.t = np.zeros(n, dtype=int)
+        self.subjects = [dict(self.subject) for _ in range(n)]
+
+    def features(self, raw: np.ndarray) -> np.ndarray:
+        cols = []
+        for o in self.obs_names:
+            x = raw[:, self.src_index[_SOURCES[o]]]
+            if o == "sin_crank":
+                x = np.sin(x)
+            elif o == "cos_crank":
+                x = np.cos(x)
+            elif o == "cadence_error":
+                x = self.reference - x / RPM
+            cols.append(x)
+        return np.stack(cols, axis=1).astype(self.dtype)
+
+    def reset(self, i: Optional[int], rng: np.random.Generator, options: Optional[dict]):
+        """Reset system ``i`` (all with None). ``options``: ``subject`` (one subject for the
+        reset systems) or ``subjects`` (one per system, with ``i`` None); otherwise drawn
+        (``randomize``) or the fixed subject."""
+        idx = list(range(self.n)) if i is None else [i]
+        options = options or {}
+        if "subjects" in options:
+            given = list(options["subjects"])
+            if i is not None or len(given) != self.n:
+                raise _native.FescycleError(f"options['subjects']: {len(given)} subjects for {len(idx)} systems (one per system, on a full reset)")
+        for j, k in enumerate(idx):
+            subj = dict(self.subject)
+            if "subjects" in options:
+                subj.update(given[j])
+            elif "subject" in options:
+                subj.update(options["subject"])
+            elif self.randomize:
+                subj = draw_subject(rng)
+            unknown = set(subj) - set(NOMINAL_SUBJECT)
+            if unknown:
+                raise _native.FescycleError(f"unknown subject parameters {sorted(unknown)}; known: {', '.join(NOMINAL_SUBJECT)}")
+            self.subjects[k] = subj
+        overrides = [subject_overrides(self.subjects[k]) for k in idx]
+        if i is None:
+            self.raw = np.asarray(self.native.reset(None, overrides)).reshape(self.n, -1)
+        else:
+            self.raw[i] = self.native.reset(i, overrides[0])
+        self.stalled[idx] = 0
+        self.t[idx] = 0
+
+    def clip(self, actions: np.ndarray) -> np.ndarray:
+        a = np.asarray(actions, dtype=np.float64).reshape(self.n, len(self.actions))
+        a = np.clip(np.nan_to_num(a, nan=0.0, posinf=self.pw_max, neginf=0.0), self.action_space.low, self.action_space.high)
+        if a.shape[1] == 3:
+            a[:, 2] = (a[:, 2] >= 0.5).astype(np.float64)
+        return a
+
+    def step(self, actions: np.ndarray, active: Optional[np.ndarray] = None):
+        a = self.clip(actions)
+        before = self.raw[:, [self.src_index["muscle_right.vs_fitness"], self.src_index["muscle_left.vs_fitness"]]].sum(axis=1)
+        obs, done = self.native.step(a.ravel().tolist(), None if active is None else [bool(x) for x in active])
+        self.raw = np.asarray(obs).reshape(self.n, -1)
+        after = self.raw[:, [self.src_index["muscle_right.vs_fitness"], self.src_index["muscle_left.vs_fitness"]]].sum(axis=1)
+        cadence = self.raw[:, self.src_index["bike.crank_speed"]] / RPM
+        e = self.reference - cadence
+        stim = (a[:, 0] + a[:, 1]) / (2 * self.pw_max)
+        reward = -((e / 10.0) ** 2 + self.w_stim * stim**2 + self.w_fat * np.maximum(before - after, 0.0))
+        self.stalled = np.where(cadence < self.stall_rpm, self.stalled + 1, 0)
+        self.t += 1
+        terminated = self.stalled >= self.stall_actions
+        truncated = np.asarray(done, dtype=bool) & ~terminated
+        return reward, terminated, truncated, e, stim
+
+
+class FesCyclingEnv(gym.Env):
+    """One FES-cycling system as a Gymnasium environment (see the module documentation)."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(
+        self,
+        scenario: str = "ch4.5.2",
+        *,
+        observations: Sequence[str] = DEFAULT_OBSERVATIONS,
+        cadence_reference_rpm: float = 35.0,
+        action_period: float = 0.05,
+        episode_seconds: float = 10.0,
+        clutch_action: bool = False,
+        pulse_width_max: float = 500.0,
+        stimulation_weight: float = 0.1,
+        fatigue_weight: float = 0.0,
+        stall_rpm: float = 5.0,
+        stall_seconds: float = 1.0,
+        randomize: bool = True,
+        subject: Optional[dict] = None,
+        fmu_dir: Optional[str] = None,
+        observation_dtype=np.float32,
+    ):
+        self._core = _Core(1, scenario, observations, cadence_reference_rpm, action_period, episode_seconds, clutch_action,
+                           pulse_width_max, stimulation_weight, fatigue_weight, stall_rpm, stall_seconds, randomize, subject, 1, fmu_dir,
+                           observation_dtype)
+        self.observation_space = self._core.observation_space
+        self.action_space = self._core.action_space
+
+    @property
+    def subject(self) -> dict:
+        """The current episode's subject parameters."""
+        return dict(self._core.subjects[0])
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        self._core.reset(0, self.np_random, options)
+        return self._core.features(self._core.raw)[0], {"subject": self.subject}
+
+    def step(self, action):
+        r, term, trunc, e, stim = self._core.step(np.asarray(action)[None, :])
+        obs = self._core.features(self._core.raw)[0]
+        return obs, float(r[0]), bool(term[0]), bool(trunc[0]), {"cadence_error_rpm": float(e[0]), "stimulation": float(stim[0])}
+
+
+class FesCyclingVectorEnv(gym.vector.VectorEnv):
+    """N FES-cycling systems stepped together in Rust (in parallel across ``jobs`` threads,
+    default every core). Gymnasium's vector API with next-step autoreset: a system whose
+    episode ended is reset by the following ``step`` call, which ignores its action for it."""
+
+    metadata = {"render_modes": [], "autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
+
+    def __init__(self, num_envs: int, scenario: str = "ch4.5.2", *, jobs: Optional[int] = None, **kwargs):
+        opts = dict(observations=DEFAULT_OBSERVATIONS, cadence_reference_rpm=35.0, action_period=0.05, episode_seconds=10.0,
+                    clutch_action=False, pulse_width_max=500.0, stimulation_weight=0.1, fatigue_weight=0.0, stall_rpm=5.0,
+                    stall_seconds=1.0, randomize=True, subject=None, fmu_dir=None, observation_dtype=np.float32)
+        bad = set(kwargs) - set(opts)
+        if bad:
+            raise TypeError(f"unknown options {sorted(bad)}")
+        opts.update(kwargs)
+        self._core = _Core(num_envs, scenario, opts["observations"], opts["cadence_reference_rpm"], opts["action_period"],
+                           opts["episode_seconds"], opts["clutch_action"], opts["pulse_width_max"], opts["stimulation_weight"],
+                           opts["fatigue_weight"], opts["stall_rpm"], opts["stall_seconds"], opts["randomize"], opts["subject"],
+                           jobs, opts["fmu_dir"], opts["observation_dtype"])
+        self.num_envs = num_envs
+        self.single_observation_space = self._core.observation_space
+        self.single_action_space = self._core.action_space
+        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, num_envs)
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, num_envs)
+        self._ended = np.zeros(num_envs, dtype=bool)
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        if seed is not None:
+            self._np_random, _ = gym.utils.seeding.np_random(seed)
+        self._core.reset(None, self.np_random, options)
+        self._ended[:] = False
+        return self._core.features(self._core.raw), {}
+
+    def step(self, actions):
+        ended = np.flatnonzero(self._ended)
+        for k in ended:
+            self._core.reset(int(k), self.np_random, None)
+        r, term, trunc, e, stim = self._core.step(np.asarray(actions), None if len(ended) == 0 else ~self._ended)
+        r[self._ended] = 0.0
+        term[self._ended] = False
+        trunc[self._ended] = False
+        self._ended = term | trunc
+        return self._core.features(self._core.raw), r, term, trunc, {"cadence_error_rpm": e, "stimulation": stim}
+
+
+gym.register(id="fescycle/FesCycling-v0", entry_point="fescycle.gym:FesCyclingEnv")

@@ -1,0 +1,426 @@
+"""A learned stimulation controller: train, export, compare (issue 16).
+
+The policy is ``fes_controller``'s ``law = 3`` (``fmu-controller/src/pattern.rs``): each leg's
+pulse width ``clamp(B(theta) + G(theta) * e, 0, 500 us)``, with ``theta`` the leg's own crank
+angle, ``e`` the cadence error in deg/s (reference - cadence, the error the thesis's fuzzy
+law sees) and ``B``, ``G`` periodic piecewise-linear curves through 12 nodes (every 30 deg):
+24 numbers. It is trained with the cross-entropy method (numpy; no gradient, so it runs on a
+CPU in minutes) on :class:`fescycle.gym.FesCyclingVectorEnv`, whose agent evaluates the same
+formula at every 5 ms controller tick on the crank angle and cadence error it observes; the
+thesis's Sugeno clutch logic keeps running in the controller FMU. The trained values are
+written as ``law = 3`` parameters into a scenario (``orchestrator/scenarios/learned-pattern.toml``,
+the ch4.5.2 set-up), which ``fescycle run`` and FMPy run like any other.
+
+Commands (``python -m fescycle.learn ...``)::
+
+    train   [--out DIR] [--generations 40] [--population 48] [--subjects 8] [--seed 0]
+            [--scenario FILE]        CEM training; DIR/history.csv streamed per generation,
+                                     DIR/checkpoint.json (a rerun resumes, with more
+                                     --generations it continues), DIR/policy.json,
+                                     and the scenario written with the learned values
+    compare [--out DIR] [--held-out 16] [--write README.md]
+                                     the learned scenario, the chapter 4 fuzzy law (ch4.5.2),
+                                     our GA11 optimum (fescycle optimize ch6.2-ga11) and the
+                                     thesis's printed GA11 optimum on held-out subjects
+    bench   [--write README.md]      environment steps per second, N = 1, 16, 256, vectorised
+                                     against one system at a time
+
+**Subjects.** Training uses the nominal subject plus ``subjects - 1`` drawn from
+:data:`fescycle.gym.SUBJECT_RANGES` (seed ``seed``); the held-out subjects are drawn from a
+separate stream (seed ``seed + 1000``). Training episodes last 10 s from the ch4.5.2 start
+(35 rpm, flywheel spun up); the comparison runs each scenario's 20 s with the metrics from
+2 s, as every ch4.5.2 result in the README.
+
+**Objective.** The mean over the training subjects of the environment's reward per action:
+``-((e / 10 rpm)^2 + 0.1 * (mean pulse width / 500 us)^2)``, cadence tracking first (eq. 6.1)
+with a small stimulation cost; a stalled episode (below 5 rpm for 1 s) scores the stall
+reward ``-(35 / 10)^2`` for every remaining action.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from . import _native
+from ._api import FescycleError
+
+NODES = 12
+DIM = 2 * NODES
+TAU = 2 * math.pi
+PW_MAX = 500.0
+#: Sampling box of the search (us for B, us per deg/s for G); the FMU accepts +-2000 / +-100.
+BASE_BOX = (-500.0, 500.0)
+GAIN_BOX = (-20.0, 20.0)
+OBSERVATIONS = ("crank_angle", "crank_speed", "cadence_reference")
+STALL_RPM = 10.0
+
+
+def pattern_pulse_widths(theta: np.ndarray, crank_angle: np.ndarray, error_deg_s: np.ndarray, pw_max: float = PW_MAX) -> np.ndarray:
+    """``fes_controller`` law 3 in numpy, vectorised: ``theta`` (n, 24: 12 B nodes then 12 G
+    nodes), crank angle (n,) rad, error (n,) deg/s -> pulse widths (n, 2: right, left) us."""
+    theta = np.atleast_2d(theta)
+    n = len(crank_angle)
+    own = np.stack([np.mod(crank_angle, TAU), np.mod(crank_angle + math.pi, TAU)], axis=1)
+    own = np.where(own >= TAU, 0.0, own)
+    x = np.clip(own / TAU * NODES, 0.0, NODES)
+    i = np.minimum(np.floor(x).astype(int), NODES - 1)
+    f = x - i
+    j = (i + 1) % NODES
+    rows = np.arange(n)[:, None]
+    base, gain = theta[:, :NODES], theta[:, NODES:]
+    b = base[rows, i] * (1.0 - f) + base[rows, j] * f
+    g = gain[rows, i] * (1.0 - f) + gain[rows, j] * f
+    return np.clip(b + g * error_deg_s[:, None], 0.0, pw_max)
+
+
+def policy_actions(theta: np.ndarray, obs: np.ndarray) -> np.ndarray:
+    """The pattern's actions from observations ``OBSERVATIONS`` (float64: crank angle rad,
+    crank speed and cadence reference rad/s), with the controller's arithmetic: the error
+    ``(reference - speed)`` converted to deg/s as Rust's ``to_degrees`` does."""
+    return pattern_pulse_widths(theta, obs[:, 0], (obs[:, 2] - obs[:, 1]) * (180.0 / math.pi))
+
+
+def initial_distribution() -> tuple[np.ndarray, np.ndarray]:
+    """CEM's starting mean and spread: a push arc over 0-150 deg (120 us, as the chapter 4
+    law's reference pulse width), nothing elsewhere, and a feedback gain of 3 us per deg/s
+    (about the fuzzy law's slope K3 K1 near zero error)."""
+    mean = np.concatenate([np.where(np.arange(NODES) <= 5, 120.0, -60.0), np.full(NODES, 3.0)])
+    std = np.concatenate([np.full(NODES, 60.0), np.full(NODES, 1.5)])
+    return mean, std
+
+
+def clip_theta(theta: np.ndarray) -> np.ndarray:
+    t = np.array(theta, dtype=np.float64)
+    t[..., :NODES] = np.clip(t[..., :NODES], *BASE_BOX)
+    t[..., NODES:] = np.clip(t[..., NODES:], *GAIN_BOX)
+    return t
+
+
+def training_subjects(count: int, seed: int) -> list[dict]:
+    from .gym import NOMINAL_SUBJECT, draw_subject
+
+    rng = np.random.default_rng(seed)
+    return [dict(NOMINAL_SUBJECT)] + [draw_subject(rng) for _ in range(count - 1)]
+
+
+def held_out_subjects(count: int, seed: int) -> list[dict]:
+    from .gym import draw_subject
+
+    rng = np.random.default_rng(seed + 1000)
+    return [draw_subject(rng) for _ in range(count)]
+
+
+def make_env(n: int, episode_seconds: float = 10.0, jobs: Optional[int] = None):
+    from .gym import FesCyclingVectorEnv
+
+    return FesCyclingVectorEnv(n, "ch4.5.2", observations=OBSERVATIONS, action_period=0.005, episode_seconds=episode_seconds,
+                               randomize=False, jobs=jobs, observation_dtype=np.float64)
+
+
+def rollout(env, thetas: np.ndarray, subjects: list[dict]) -> np.ndarray:
+    """Mean reward per action of every (candidate, subject) pair; ``thetas`` (P, 24), the
+    environment holds P * len(subjects) systems, candidate-major. Returns (P, S)."""
+    p, s = len(thetas), len(subjects)
+    assert env.num_envs == p * s
+    per_system = np.repeat(thetas, s, axis=0)
+    obs, _ = env.reset(options={"subjects": [subjects[k % s] for k in range(p * s)]})
+    core = env._core
+    steps = core.max_actions
+    stall = -((core.reference / 10.0) ** 2)
+    total = np.zeros(p * s)
+    alive = np.ones(p * s, dtype=bool)
+    for _ in range(steps):
+        obs, r, term, trunc, _ = env.step(policy_actions(per_system, obs))
+        total += np.where(alive, r, stall)
+        alive &= ~term
+    return (total / steps).reshape(p, s)
+
+
+def train(out: Path, generations: int = 40, population: int = 48, subjects: int = 8, seed: int = 0, elite_fraction: float = 0.2,
+          jobs: Optional[int] = None, scenario: Optional[Path] = None, quiet: bool = False) -> dict:
+    """CEM over the 24 pattern values; streamed, resumable (see the module docs)."""
+    out.mkdir(parents=True, exist_ok=True)
+    # A rerun with the same settings resumes; with more generations it continues.
+    config = {"population": population, "subjects": subjects, "seed": seed, "elite_fraction": elite_fraction}
+    ckpt = out / "checkpoint.json"
+    hist = out / "history.csv"
+    rng = np.random.default_rng(seed)
+    mean, std = initial_distribution()
+    start, best, best_score, wall = 0, mean.copy(), -math.inf, 0.0
+    if ckpt.is_file():
+        c = json.loads(ckpt.read_text())
+        if c["config"] != config:
+            raise FescycleError(f"{ckpt} was written with {c['config']}, not {config}: use another --out or delete it")
+        start, mean, std = c["generation"], np.array(c["mean"]), np.array(c["std"])
+        best, best_score, wall = np.array(c["best"]), c["best_score"], c["wall_time_s"]
+        rng.bit_generator.state = c["rng"]
+    else:
+        hist.write_text("generation,best_return,elite_mean_return,mean_policy_return,best_so_far,wall_time_s\n")
+    subj = training_subjects(subjects, seed)
+    env = make_env(population * subjects, jobs=jobs)
+    n_elite = max(2, round(elite_fraction * population))
+    t0 = time.perf_counter()
+    for g in range(start, generations):
+        cand = clip_theta(mean + std * rng.standard_normal((population, DIM)))
+        cand[0] = mean  # the current mean is scored too (its return is the learning curve)
+        score = rollout(env, cand, subj).mean(axis=1)
+        order = np.argsort(-score)
+        elite = cand[order[:n_elite]]
+        if score[order[0]] > best_score:
+            best_score, best = float(score[order[0]]), cand[order[0]].copy()
+        mean = elite.mean(axis=0)
+        std = np.maximum(0.8 * elite.std(axis=0) + 0.2 * std, np.concatenate([np.full(NODES, 2.0), np.full(NODES, 0.05)]))
+        elapsed = wall + time.perf_counter() - t0
+        with hist.open("a") as f:
+            f.write(f"{g + 1},{score[order[0]]:.6f},{score[order[:n_elite]].mean():.6f},{score[0]:.6f},{best_score:.6f},{elapsed:.2f}\n")
+        ckpt.write_text(json.dumps({"config": config, "generation": g + 1, "mean": mean.tolist(), "std": std.tolist(), "best": best.tolist(),
+                                    "best_score": best_score, "wall_time_s": elapsed, "rng": rng.bit_generator.state}))
+        if not quiet:
+            print(f"generation {g + 1}/{generations}: best {score[order[0]]:.4f}, elite mean {score[order[:n_elite]].mean():.4f}, "
+                  f"mean policy {score[0]:.4f} ({elapsed:.0f} s)", flush=True)
+    policy = {"pattern_base": best[:NODES].tolist(), "pattern_gain": best[NODES:].tolist(), "training_return": best_score,
+              "config": {**config, "generations": max(start, generations)}, "training_subjects": subj, "wall_time_s": wall + time.perf_counter() - t0 if start < generations else wall}
+    (out / "policy.json").write_text(json.dumps(policy, indent=1))
+    if scenario is not None:
+        write_scenario(best, scenario, policy)
+    return policy
+
+
+def _ch452_text() -> str:
+    from ._api import scenarios
+
+    return scenarios()["ch4.5.2"].read_text()
+
+
+def write_scenario(theta: np.ndarray, path: Path, policy: dict) -> None:
+    """The ch4.5.2 scenario with the controller's law 3 and the learned values."""
+    text = _ch452_text()
+    c = policy["config"]
+    head = (
+        "# Generated by `python -m fescycle.learn train` (issue 16): the ch4.5.2 set-up with\n"
+        "# fes_controller's law 3, a stimulation pattern of each leg's crank angle and the cadence\n"
+        "# error learned with the cross-entropy method on fescycle.gym "
+        f"({c['generations']} generations x {c['population']},\n# {c['subjects']} training subjects, seed {c['seed']}; "
+        f"training return {policy['training_return']:.4f} per action). Regenerate it with\n"
+        "# `python -m fescycle.learn train --scenario orchestrator/scenarios/learned-pattern.toml`.\n"
+    )
+    # ch4.5.2's own opening comment describes its fuzzy law: drop it.
+    lines_in = text.splitlines(keepends=True)
+    while lines_in and lines_in[0].startswith("#"):
+        lines_in.pop(0)
+    text = "".join(lines_in)
+    text = re.sub(r'^name = ".*"$', 'name = "learned stimulation pattern (CEM on fescycle.gym, law 3)"', text, count=1, flags=re.M)
+    text = re.sub(r'^description = ".*"$', 'description = "fes_controller law 3 with the pattern fescycle.learn trained, on the ch4.5.2 set-up"', text, count=1, flags=re.M)
+    lines = ["law = 3                         # learned pattern: PW = clamp(B(theta) + G(theta) e, 0, 500 us);",
+             "# law 3 uses neither the push window nor the fuzzy gains below (kept from ch4.5.2); the",
+             "# clutch logic and everything else is ch4.5.2's."]
+    lines += [f"pattern_base_{k + 1} = {theta[k]:.6f}   # us at {30 * k} deg" for k in range(NODES)]
+    lines += [f"pattern_gain_{k + 1} = {theta[NODES + k]:.6f}   # us per deg/s at {30 * k} deg" for k in range(NODES)]
+    new, n = re.subn(r"^law = 2 .*$", "\n".join(lines), text, count=1, flags=re.M)
+    if n != 1:
+        raise FescycleError("ch4.5.2's scenario has no `law = 2` line to replace")
+    path.write_text(head + new)
+
+
+# ----- comparison on held-out subjects -----
+
+def _ga11_optimum(out: Path, jobs: Optional[int]) -> dict:
+    """Our GA11 optimum (``fescycle optimize ch6.2-ga11``, seed 1), run once into ``out``."""
+    res = out / "result.json"
+    if not res.is_file():
+        _native.optimize_local("ch6.2-ga11", str(out), jobs, None, None)
+    chosen = json.loads(res.read_text())["chosen"]
+    return chosen
+
+
+def _subject_rows(subjects: list[dict], extra: dict) -> list[dict]:
+    from .gym import subject_overrides
+
+    return [{**extra, **subject_overrides(s)} for s in subjects]
+
+
+def compare(out: Path, held_out: int = 16, seed: int = 0, scenario: Optional[Path] = None, jobs: Optional[int] = None) -> dict:
+    """Every controller on the same held-out subjects (see the module docs)."""
+    from . import batch
+
+    out.mkdir(parents=True, exist_ok=True)
+    # Default: the repo's file when run from a checkout (what `train --scenario` just wrote),
+    # else the packaged copy.
+    local = Path("orchestrator/scenarios/learned-pattern.toml")
+    learned = str(scenario) if scenario is not None else (str(local) if local.is_file() else "learned-pattern")
+    subjects = held_out_subjects(held_out, seed)
+    ga = _ga11_optimum(out / "ga11", jobs)
+    ga_vars = {}
+    for k, v in ga["variables"].items():  # "controller.push_end [deg]": the value is in deg
+        m = re.fullmatch(r"(\S+) \[(.+)\]", k)
+        ga_vars[m.group(1) if m else k] = f"{v!r} {m.group(2)}" if m else v
+    rows = {}
+    cases = [
+        ("learned pattern (CEM, law 3)", learned, {}),
+        ("chapter 4 fuzzy law (ch4.5.2)", "ch4.5.2", {}),
+        ("our GA11 optimum (ch6.2-ga11)", "ch4.5.2", ga_vars),
+        ("the thesis's GA11 optimum as printed", "ch6.2-ga11-thesis", {}),
+    ]
+    from .gym import NOMINAL_SUBJECT
+
+    for name, scen, extra in cases:
+        # Row 0: the nominal subject (the one the fuzzy law and the GA were tuned on); then
+        # the held-out subjects.
+        t = batch(scen, _subject_rows([NOMINAL_SUBJECT] + subjects, extra), jobs=jobs)
+        bad = t[t["status"] != "ok"]
+        if len(bad):
+            raise FescycleError(f"{name}: {len(bad)} runs failed: {bad['status'].iloc[0]}")
+        fit = 1.0 - 0.5 * (t["final.muscle_right.vs_fitness"] + t["final.muscle_left.vs_fitness"])
+        rows[name] = {
+            "nominal_rmse": float(t["cadence_rmse_rpm"].iloc[0]),
+            "rmse": t["cadence_rmse_rpm"].to_numpy(float)[1:],
+            "pw": t["thesis_mean_pulse_width_us"].to_numpy(float)[1:],
+            "pw_stim": t["mean_pulse_width_stimulated_us"].to_numpy(float)[1:],
+            "fatigue": fit.to_numpy(float)[1:],
+            "mean_cadence": t["mean_cadence_rpm"].to_numpy(float)[1:],
+        }
+    res = {"held_out": held_out, "seed": seed, "subjects": subjects,
+           "rows": {k: {m: (v.tolist() if isinstance(v, np.ndarray) else v) for m, v in r.items()} for k, r in rows.items()}}
+    (out / "comparison.json").write_text(json.dumps(res, indent=1))
+    return res
+
+
+def compare_table(res: dict, policy: Optional[dict] = None) -> str:
+    def ms(v):
+        v = np.asarray(v)
+        return f"{v.mean():.2f} +- {v.std():.2f}"
+
+    lines = [
+        f"{res['held_out']} held-out subjects (body mass, quadriceps strength, fatigue and recovery time constants drawn from "
+        "`fescycle.gym.SUBJECT_RANGES`, a stream apart from training's); 20 s runs of the ch4.5.2 set-up, metrics from 2 s; "
+        f"mean +- SD over the held-out subjects; stalled: mean cadence below {STALL_RPM:g} rpm. Regenerate: "
+        "`python -m fescycle.learn compare --write README.md`.",
+        "",
+        "| controller | nominal subject: RMSE (rpm) | held out: cadence RMSE (rpm) | stalled | PW (R+L) (us) | PW per stimulated sample (us) | vasti fitness lost at 20 s (%) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for name, r in res["rows"].items():
+        fat = 100 * np.asarray(r["fatigue"])
+        stalled = int((np.asarray(r["mean_cadence"]) < STALL_RPM).sum())
+        lines.append(f"| {name} | {r['nominal_rmse']:.2f} | {ms(r['rmse'])} | {stalled} of {len(r['rmse'])} | {ms(r['pw'])} | "
+                     f"{ms(r['pw_stim'])} | {fat.mean():.2f} +- {fat.std():.2f} |")
+    if policy is not None:
+        c = policy["config"]
+        lines += ["", f"Training: CEM, {c['generations']} generations x {c['population']} candidates on {c['subjects']} subjects "
+                  f"({c['generations'] * c['population'] * c['subjects']} 10 s episodes), {policy['wall_time_s']:.0f} s on this machine."]
+    return "\n".join(lines)
+
+
+# ----- environment throughput -----
+
+def bench(sizes=(1, 16, 256), seconds: float = 3.0, jobs: Optional[int] = None) -> list[dict]:
+    """Environment steps per second (one step = one 50 ms action = 10 communication steps) of
+    the vectorised environment and of N single environments stepped one after the other."""
+    from .gym import FesCyclingEnv, FesCyclingVectorEnv
+
+    rng = np.random.default_rng(0)
+    res = []
+    for n in sizes:
+        venv = FesCyclingVectorEnv(n, jobs=jobs, randomize=False)
+        venv.reset(seed=0)
+        a = np.full((n, 2), 150.0, dtype=np.float32)
+        count, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            venv.step(a)
+            count += n
+        vec = count / (time.perf_counter() - t0)
+        singles = [FesCyclingEnv(randomize=False) for _ in range(n)]
+        for e in singles:
+            e.reset(seed=int(rng.integers(1 << 30)))
+        a1 = np.array([150.0, 150.0], dtype=np.float32)
+        count, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            for e in singles:
+                _, _, term, trunc, _ = e.step(a1)
+                if term or trunc:
+                    e.reset()
+            count += n
+        one = count / (time.perf_counter() - t0)
+        res.append({"n": n, "vectorised": vec, "one_at_a_time": one})
+        del venv, singles
+    return res
+
+
+def bench_table(res: list[dict]) -> str:
+    import platform
+
+    lines = [
+        f"`fescycle/FesCycling-v0` on ch4.5.2, one step = one 50 ms action (10 co-simulation steps of 5 ms); "
+        f"{os.cpu_count()} cores, CPython {platform.python_version()}. Regenerate: `python -m fescycle.learn bench --write README.md`.",
+        "",
+        "| N systems | vectorised (steps/s) | one at a time (steps/s) | speed-up | simulated s per wall s |",
+        "|---|---|---|---|---|",
+    ]
+    for r in res:
+        lines.append(f"| {r['n']} | {r['vectorised']:.0f} | {r['one_at_a_time']:.0f} | {r['vectorised'] / r['one_at_a_time']:.2f}x | {0.05 * r['vectorised']:.0f} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    from .compare import write_section
+
+    ap = argparse.ArgumentParser(prog="python -m fescycle.learn", description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("train", help="train the pattern with CEM and write its scenario")
+    t.add_argument("--out", type=Path, default=Path("target/learn"))
+    t.add_argument("--generations", type=int, default=40)
+    t.add_argument("--population", type=int, default=48)
+    t.add_argument("--subjects", type=int, default=8)
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--jobs", type=int)
+    t.add_argument("--scenario", type=Path, help="write the learned scenario here (default OUT/learned-pattern.toml)")
+    c = sub.add_parser("compare", help="the learned controller against the thesis's on held-out subjects")
+    c.add_argument("--out", type=Path, default=Path("target/learn"))
+    c.add_argument("--held-out", type=int, default=16)
+    c.add_argument("--seed", type=int, default=0)
+    c.add_argument("--scenario", type=Path, help="the learned scenario (default: orchestrator/scenarios/learned-pattern.toml under the current folder, else the packaged one)")
+    c.add_argument("--jobs", type=int)
+    c.add_argument("--write", type=Path, metavar="README", help="replace <!-- results:learning --> in README")
+    b = sub.add_parser("bench", help="environment steps per second")
+    b.add_argument("--seconds", type=float, default=3.0)
+    b.add_argument("--write", type=Path, metavar="README", help="replace <!-- results:gym-throughput --> in README")
+    a = ap.parse_args(argv)
+    try:
+        for k, least in (("generations", 1), ("population", 4), ("subjects", 1), ("held_out", 1)):
+            if getattr(a, k, least) < least:
+                raise FescycleError(f"--{k.replace('_', '-')} = {getattr(a, k)}: at least {least}")
+        if a.cmd == "train":
+            policy = train(a.out, a.generations, a.population, a.subjects, a.seed, jobs=a.jobs, scenario=a.scenario or a.out / "learned-pattern.toml")
+            print(f"policy: {a.out / 'policy.json'}; scenario: {a.scenario or a.out / 'learned-pattern.toml'}")
+        elif a.cmd == "compare":
+            res = compare(a.out, a.held_out, a.seed, a.scenario, a.jobs)
+            pol = a.out / "policy.json"
+            table = compare_table(res, json.loads(pol.read_text()) if pol.is_file() else None)
+            print(table)
+            if a.write:
+                write_section(a.write, "learning", table)
+        else:
+            table = bench_table(bench(seconds=a.seconds))
+            print(table)
+            if a.write:
+                write_section(a.write, "gym-throughput", table)
+    except FescycleError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

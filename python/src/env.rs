@@ -1,0 +1,273 @@
+//! `fescycle._native.VecEnv`: N copies of one scenario stepped together for a learning
+//! environment (`fescycle.gym`). A program drives some inputs (the agent's actions, e.g. the
+//! muscles' pulse widths: [`fescycle::scenario::Scenario::external`], their connections cut)
+//! and reads some recorded variables (the observations) every `steps_per_action`
+//! communication steps. All N systems step in one call, in parallel on a rayon pool with
+//! the GIL released, so Python pays its overhead once per batch, not once per system.
+//!
+//! The systems share each FMU's extracted folder and loaded library (one unzip and `dlopen`
+//! per FMU per process) and have their own instances.
+
+use crate::{build_options, err, param_value};
+use fescycle::scenario::{ParamValue, ParameterDecl, Scenario, VarRef};
+use fescycle::system::System;
+use fescycle_experiments::batch;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+struct Slot {
+    system: System,
+    /// Column of each observed variable in the system's recorded row.
+    observe: Vec<usize>,
+}
+
+/// N systems of one scenario, stepped together.
+#[pyclass(module = "fescycle._native")]
+pub struct VecEnv {
+    slots: Mutex<Vec<Slot>>,
+    scenario: Scenario,
+    actions: Vec<String>,
+    observations: Vec<String>,
+    steps_per_action: u64,
+    pool: rayon::ThreadPool,
+}
+
+fn var_ref(name: &str, what: &str) -> PyResult<VarRef> {
+    match name.split_once('.') {
+        Some((i, v)) if !i.is_empty() && !v.is_empty() && !v.contains('.') => {
+            Ok(VarRef { instance: i.to_string(), variable: v.to_string(), at: Default::default() })
+        }
+        _ => Err(err(format!("{what} \"{name}\" is not instance.variable"))),
+    }
+}
+
+impl VecEnv {
+    /// The scenario's parameters with `overrides` (`instance.variable` -> value) applied.
+    fn parameters_with(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Vec<ParameterDecl>> {
+        let mut params = self.scenario.parameters.clone();
+        let origin = std::path::Path::new("<reset overrides>");
+        for (k, v) in overrides.iter() {
+            let name: String = k.extract()?;
+            let value: ParamValue = param_value(&name, &v)?;
+            let set = batch::override_setting(&self.scenario, &name, value, origin).map_err(err)?;
+            params.retain(|d| !(d.target.instance == set.instance && d.target.variable == set.variable));
+            params.push(ParameterDecl {
+                target: VarRef { instance: set.instance, variable: set.variable, at: set.at.clone() },
+                value: set.value,
+                value_at: set.at,
+            });
+        }
+        Ok(params)
+    }
+
+    fn observe(slot: &mut Slot, out: &mut [f64]) {
+        let row = slot.system.sample();
+        for (o, &c) in out.iter_mut().zip(&slot.observe) {
+            *o = row[c];
+        }
+    }
+}
+
+#[pymethods]
+impl VecEnv {
+    /// `n` systems of `scenario` (a name or a file) run for `stop_time` s (default the
+    /// scenario's). `actions`: the inputs the program drives (`instance.variable`; any
+    /// connection into them is cut); `observations`: the variables read after each action
+    /// (recorded if the scenario does not record them). Every `steps_per_action`
+    /// communication steps form one action.
+    #[new]
+    #[pyo3(signature = (scenario, n, actions, observations, steps_per_action=10, stop_time=None, jobs=None, fmu_dir=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        scenario: &str,
+        n: usize,
+        actions: Vec<String>,
+        observations: Vec<String>,
+        steps_per_action: u64,
+        stop_time: Option<f64>,
+        jobs: Option<usize>,
+        fmu_dir: Option<PathBuf>,
+    ) -> PyResult<VecEnv> {
+        if n == 0 || n > 100_000 {
+            return Err(err(format!("n = {n} systems: it must be in [1, 100000]")));
+        }
+        if observations.is_empty() {
+            return Err(err("observations: name at least one variable"));
+        }
+        if steps_per_action == 0 {
+            return Err(err("steps_per_action must be at least 1"));
+        }
+        let mut s = crate::load_scenario(scenario).map_err(err)?;
+        if let Some(t) = stop_time {
+            s.set_stop_time(t).map_err(err)?;
+        }
+        for a in &actions {
+            let r = var_ref(a, "action")?;
+            if s.instance_index(&r.instance).is_none() {
+                return Err(err(format!("action \"{a}\": no instance '{}' in the scenario", r.instance)));
+            }
+            s.connections.retain(|c| !(c.to.instance == r.instance && c.to.variable == r.variable));
+            s.external.push(r);
+        }
+        for o in &observations {
+            let r = var_ref(o, "observation")?;
+            if s.instance_index(&r.instance).is_none() {
+                return Err(err(format!("observation \"{o}\": no instance '{}' in the scenario", r.instance)));
+            }
+            if !s.record.variables.iter().any(|v| v.instance == r.instance && v.variable == r.variable) {
+                s.record.variables.push(r);
+            }
+        }
+        let build = build_options(fmu_dir);
+        let pool = fescycle_experiments::pool(jobs).map_err(err)?;
+        let built: Vec<fescycle::Result<System>> = py.detach(|| pool.install(|| (0..n).into_par_iter().map(|_| System::build(&s, &build)).collect()));
+        let mut slots = Vec::with_capacity(n);
+        for b in built {
+            let system = b.map_err(err)?;
+            let observe = observations
+                .iter()
+                .map(|o| system.column_index(o).ok_or_else(|| err(format!("observation {o} is not a variable the system can record"))))
+                .collect::<PyResult<Vec<_>>>()?;
+            slots.push(Slot { system, observe });
+        }
+        Ok(VecEnv { slots: Mutex::new(slots), scenario: s, actions, observations, steps_per_action, pool })
+    }
+
+    /// The number of systems.
+    fn __len__(&self) -> usize {
+        self.slots.lock().map(|s| s.len()).unwrap_or(0)
+    }
+
+    #[getter]
+    fn actions(&self) -> Vec<String> {
+        self.actions.clone()
+    }
+
+    #[getter]
+    fn observations(&self) -> Vec<String> {
+        self.observations.clone()
+    }
+
+    /// Simulated seconds per action.
+    #[getter]
+    fn action_period(&self) -> f64 {
+        self.scenario.step * self.steps_per_action as f64
+    }
+
+    /// Actions per episode (the stop time's worth).
+    #[getter]
+    fn max_actions(&self) -> u64 {
+        self.scenario.steps / self.steps_per_action
+    }
+
+    /// Start an episode of system `i` (every system with `i = None`): fmi2Reset, parameter
+    /// overrides on top of the scenario's (`instance.variable` -> value: one dict for every
+    /// reset system, or with `i = None` a list of one dict per system), external inputs 0,
+    /// initialise. In parallel. Returns the observations of the reset systems, row after row.
+    #[pyo3(signature = (i=None, overrides=None))]
+    fn reset(&self, py: Python<'_>, i: Option<usize>, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
+        let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
+        let slots: &mut Vec<Slot> = &mut guard;
+        let n = slots.len();
+        let range = match i {
+            Some(k) if k >= n => return Err(err(format!("system {k} does not exist: the environment has {n}"))),
+            Some(k) => k..k + 1,
+            None => 0..n,
+        };
+        let params: Vec<Vec<ParameterDecl>> = match overrides {
+            None => vec![self.scenario.parameters.clone()],
+            Some(o) if o.is_none() => vec![self.scenario.parameters.clone()],
+            Some(o) => match o.cast::<PyDict>() {
+                Ok(d) => vec![self.parameters_with(d)?],
+                Err(_) => {
+                    let list: Vec<Bound<'_, PyDict>> = o
+                        .extract()
+                        .map_err(|_| err("reset overrides: give a dict (instance.variable -> value) or a list of dicts, one per system"))?;
+                    if i.is_some() || list.len() != n {
+                        return Err(err(format!("reset overrides: a list of {} dicts for {} systems (a list needs i = None and one dict per system)", list.len(), range.len())));
+                    }
+                    list.iter().map(|d| self.parameters_with(d)).collect::<PyResult<_>>()?
+                }
+            },
+        };
+        let nobs = self.observations.len();
+        let mut out = vec![0.0; range.len() * nobs];
+        let start = range.start;
+        let r: Result<(), (usize, fescycle::Error)> = py.detach(|| {
+            self.pool.install(|| {
+                slots[range.clone()].par_iter_mut().zip(out.par_chunks_mut(nobs)).enumerate().try_for_each(|(j, (slot, o))| {
+                    let p = &params[if params.len() == 1 { 0 } else { j }];
+                    let mut run = || -> fescycle::Result<()> {
+                        slot.system.reparameterise(p)?;
+                        for k in 0..slot.system.external_names().count() {
+                            slot.system.set_external(k, 0.0)?;
+                        }
+                        slot.system.begin()?;
+                        Self::observe(slot, o);
+                        Ok(())
+                    };
+                    run().map_err(|e| (start + j, e))
+                })
+            })
+        });
+        r.map_err(|(k, e)| err(format!("reset of system {k}: {e}")))?;
+        Ok(out)
+    }
+
+    /// One action for every system: `actions` holds N rows of one value per action input
+    /// (flattened, row after row). Each system takes `steps_per_action` steps (fewer at its
+    /// stop time); with `active`, only the systems marked true step (the others keep their
+    /// state and return their current observations). Returns (observations, flattened N x
+    /// observations; done, per system: reached its stop time). A system whose FMU call fails
+    /// raises, naming it.
+    #[pyo3(signature = (actions, active=None))]
+    fn step(&self, py: Python<'_>, actions: Vec<f64>, active: Option<Vec<bool>>) -> PyResult<(Vec<f64>, Vec<bool>)> {
+        let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
+        let slots: &mut Vec<Slot> = &mut guard;
+        let n = slots.len();
+        let na = self.actions.len();
+        if actions.len() != n * na {
+            return Err(err(format!("{} action values for {n} systems of {na} actions each (expected {})", actions.len(), n * na)));
+        }
+        if let Some(k) = actions.iter().position(|a| !a.is_finite()) {
+            return Err(err(format!("action {} of system {} is {}: actions must be finite", self.actions[k % na.max(1)], k / na.max(1), actions[k])));
+        }
+        if active.as_ref().is_some_and(|a| a.len() != n) {
+            return Err(err(format!("active: {} flags for {n} systems", active.as_ref().map_or(0, |a| a.len()))));
+        }
+        let nobs = self.observations.len();
+        let mut obs = vec![0.0; n * nobs];
+        let mut done = vec![false; n];
+        let steps = self.steps_per_action;
+        let active = active.as_deref();
+        let r: Result<(), (usize, fescycle::Error)> = py.detach(|| {
+            self.pool.install(|| {
+                slots
+                    .par_iter_mut()
+                    .zip(obs.par_chunks_mut(nobs))
+                    .zip(done.par_iter_mut())
+                    .enumerate()
+                    .try_for_each(|(i, ((slot, o), d))| {
+                        let mut run = || -> fescycle::Result<()> {
+                            if active.is_none_or(|a| a[i]) {
+                                for (k, a) in actions[i * na..(i + 1) * na].iter().enumerate() {
+                                    slot.system.set_external(k, *a)?;
+                                }
+                                slot.system.advance(steps)?;
+                            }
+                            *d = slot.system.finished();
+                            Self::observe(slot, o);
+                            Ok(())
+                        };
+                        run().map_err(|e| (i, e))
+                    })
+            })
+        });
+        r.map_err(|(i, e)| err(format!("system {i}: {e}")))?;
+        Ok((obs, done))
+    }
+}

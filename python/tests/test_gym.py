@@ -1,0 +1,151 @@
+"""The learning environment (issue 16): Gymnasium's checker, the vectorised environment
+against single ones, the learned pattern in numpy against fes_controller's law 3, and a
+small CEM run that resumes."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+
+import fescycle  # noqa: E402
+import fescycle.gym as fg  # noqa: E402
+from fescycle import FescycleError  # noqa: E402
+from fescycle import learn  # noqa: E402
+
+
+def test_check_env_passes():
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(gym.make("fescycle/FesCycling-v0", episode_seconds=1.0).unwrapped, skip_render_check=True)
+    check_env(fg.FesCyclingEnv(clutch_action=True, fatigue_weight=1.0, episode_seconds=0.5), skip_render_check=True)
+
+
+def test_observations_follow_the_system_and_seeds_repeat():
+    env = fg.FesCyclingEnv(episode_seconds=1.0)
+    o1, info1 = env.reset(seed=3)
+    o2, info2 = env.reset(seed=3)
+    assert np.array_equal(o1, o2) and info1 == info2
+    o3, info3 = env.reset(seed=4)
+    assert info3["subject"] != info1["subject"]
+    for k, (lo, hi) in fg.SUBJECT_RANGES.items():
+        assert lo <= info1["subject"][k] <= hi
+    names = list(fg.DEFAULT_OBSERVATIONS)
+    # Starts at 110 deg and 35 rpm (ch4.5.2), the flywheel spun up, clutch open, rested.
+    assert o1[names.index("sin_crank")] == pytest.approx(np.sin(np.radians(110)), abs=1e-6)
+    assert o1[names.index("crank_speed")] == pytest.approx(35 * np.pi / 30, rel=1e-6)
+    assert o1[names.index("right_fitness")] == pytest.approx(1.0)
+    # No stimulation: the crank slows, the error grows, the muscles stay rested.
+    for _ in range(10):
+        o, r, term, trunc, info = env.step(np.zeros(2, dtype=np.float32))
+    assert o[names.index("cadence_error")] > 1.0 and r < 0
+    assert info["stimulation"] == 0.0
+
+
+def test_an_unstimulated_crank_stalls_and_terminates():
+    env = fg.FesCyclingEnv(episode_seconds=30.0, randomize=False)
+    env.reset(seed=0)
+    for k in range(600):
+        _, _, term, trunc, info = env.step(np.zeros(2, dtype=np.float32))
+        if term or trunc:
+            break
+    assert term and not trunc, "30 s without stimulation should stall the crank"
+    assert info["cadence_error_rpm"] > 30.0
+
+
+def test_the_vector_env_equals_single_envs_and_autoresets():
+    subjects = learn.held_out_subjects(3, 0)
+    venv = fg.FesCyclingVectorEnv(3, episode_seconds=0.5, randomize=False)
+    obs, _ = venv.reset(options={"subjects": subjects})
+    singles = [fg.FesCyclingEnv(episode_seconds=0.5, randomize=False) for _ in range(3)]
+    sobs = [e.reset(options={"subject": s})[0] for e, s in zip(singles, subjects)]
+    assert np.array_equal(obs, np.stack(sobs))
+    a = np.array([[100, 200], [250, 0], [400, 400]], dtype=np.float32)
+    for step in range(10):
+        obs, r, term, trunc, _ = venv.step(a)
+        for k, e in enumerate(singles):
+            o, rk, tk, trk, _ = e.step(a[k])
+            assert np.array_equal(obs[k], o) and r[k] == rk and (term[k], trunc[k]) == (tk, trk), (step, k)
+    assert trunc.all(), "0.5 s = 10 actions of 50 ms"
+    # Next-step autoreset: the following step returns the reset observation (the fixed,
+    # nominal subject: autoreset passes no options), reward 0, and does not step.
+    nominal = fg.FesCyclingEnv(randomize=False).reset()[0]
+    obs, r, term, trunc, _ = venv.step(a)
+    assert np.array_equal(obs, np.stack([nominal] * 3)) and (r == 0).all() and not (term | trunc).any()
+
+
+def test_bad_settings_name_themselves():
+    with pytest.raises(FescycleError, match="unknown observations"):
+        fg.FesCyclingEnv(observations=["knee"])
+    with pytest.raises(FescycleError, match="whole number of 5 ms"):
+        fg.FesCyclingEnv(action_period=0.0123)
+    with pytest.raises(FescycleError, match="unknown subject parameters"):
+        fg.FesCyclingEnv().reset(options={"subject": {"height": 2.0}})
+    with pytest.raises(TypeError, match="unknown options"):
+        fg.FesCyclingVectorEnv(2, colour="red")
+    venv = fg.FesCyclingVectorEnv(2, episode_seconds=1.0)
+    venv.reset(seed=0)
+    with pytest.raises(FescycleError, match="4 subjects for 2 systems"):
+        venv.reset(options={"subjects": [fg.NOMINAL_SUBJECT] * 4})
+    # Non-finite actions are clipped into the action space (NaN -> 0), never sent on.
+    o, r, *_ = venv.step(np.array([[np.nan, np.inf], [-np.inf, 1e9]]))
+    assert np.isfinite(o).all() and np.isfinite(r).all()
+    native = fescycle._native.VecEnv("ch4.5.2", 1, ["muscle_right.pulse_width"], ["bike.crank_speed"])
+    with pytest.raises(FescycleError, match="must be finite"):
+        native.step([float("nan")])
+    with pytest.raises(FescycleError, match="no instance 'muscle'"):
+        fescycle._native.VecEnv("ch4.5.2", 1, ["muscle.pulse_width"], ["bike.crank_speed"])
+
+
+def test_the_numpy_pattern_is_the_controllers_law_3():
+    """The same 24 values drive the env's agent (numpy, every 5 ms) and fes_controller's law 3
+    in `fescycle.run`, with the same arithmetic (float64 observations): the same path."""
+    mean, _ = learn.initial_distribution()
+    theta = mean.copy()
+    theta[NODES_GAIN] += np.linspace(0, 2, 12)
+    over = {f"controller.pattern_base_{k + 1}": float(theta[k]) for k in range(12)}
+    over.update({f"controller.pattern_gain_{k + 1}": float(theta[12 + k]) for k in range(12)})
+    ours = fescycle.run("ch4.5.2", stop_time=3.0, **{"controller.law": 3, **over}).data
+    env = learn.make_env(1, episode_seconds=3.0)
+    obs, _ = env.reset(options={"subjects": [fg.NOMINAL_SUBJECT]})
+    speeds, pws = [], []
+    for _ in range(env._core.max_actions):
+        a = learn.policy_actions(theta[None, :], obs)
+        pws.append(a[0])
+        obs, *_ = env.step(a)
+        speeds.append(env._core.raw[0, env._core.src_index["bike.crank_speed"]])
+    speeds = np.array(speeds)
+    theirs = ours["bike.crank_speed"].to_numpy()[1 : len(speeds) + 1]
+    assert np.abs(speeds - theirs).max() <= 1e-12, np.abs(speeds - theirs).max()
+    for leg, name in enumerate(("right", "left")):
+        pw_fmu = ours[f"controller.{name}_pulse_width"].to_numpy()[1 : len(speeds) + 1]
+        assert np.abs(np.array(pws)[:, leg] - pw_fmu).max() <= 1e-9, name
+    assert (np.array(pws) > 0).any() and (np.array(pws) == 0).any()
+
+
+NODES_GAIN = slice(12, 24)
+
+
+def test_law_3_values_out_of_range_are_refused():
+    with pytest.raises(FescycleError, match="pattern_gain_3"):
+        fescycle.run("ch4.5.2", stop_time=0.1, **{"controller.law": 3, "controller.pattern_gain_3": 500.0})
+
+
+def test_a_small_cem_run_trains_resumes_and_exports(tmp_path):
+    out = tmp_path / "learn"
+    p1 = learn.train(out, generations=1, population=4, subjects=1, seed=5, quiet=True, scenario=out / "s.toml")
+    p2 = learn.train(out, generations=2, population=4, subjects=1, seed=5, quiet=True, scenario=out / "s.toml")
+    direct = learn.train(tmp_path / "direct", generations=2, population=4, subjects=1, seed=5, quiet=True)
+    hist = (out / "history.csv").read_text().splitlines()
+    assert len(hist) == 3 and hist[1].startswith("1,") and hist[2].startswith("2,")
+    assert p2["training_return"] >= p1["training_return"]
+    assert p2["pattern_base"] == direct["pattern_base"], "resuming gives the uninterrupted run's result"
+    # The exported scenario runs the learned values through the controller FMU.
+    r = fescycle.run(out / "s.toml", stop_time=1.0)
+    assert r.data["controller.right_pulse_width"].max() > 0
+    text = (out / "s.toml").read_text()
+    assert "law = 3" in text and "pattern_gain_12" in text
+    assert json.loads((out / "policy.json").read_text())["config"]["generations"] == 2
