@@ -30,7 +30,11 @@ stalls (cadence below ``stall_rpm`` for ``stall_seconds``).
 
 **Subjects**: with ``randomize=True`` every reset draws, from the seeded generator, a body
 mass, a strength factor (both legs' rf and vs maximal forces), and fatigue and recovery time
-constants, uniformly within :data:`SUBJECT_RANGES`; ``subject=`` fixes them instead.
+constants, uniformly within :data:`SUBJECT_RANGES` (the default unless ``subject=`` is
+given); ``subject=`` (a dict, missing keys from :data:`NOMINAL_SUBJECT`) or
+``randomize=False`` (the nominal subject) fixes them instead. ``reset(options={"subject":
+{...}})`` sets the next episode's subject, ``{"subjects": [...]}`` one per system of a vector
+environment; an autoreset draws (or keeps the fixed subject) as a plain reset does.
 """
 
 from __future__ import annotations
@@ -93,6 +97,33 @@ def subject_overrides(subject: dict) -> dict:
     return o
 
 
+def _number(name: str, value, low: float, high: float) -> float:
+    """A finite number in [low, high], or a FescycleError naming the option."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise _native.FescycleError(f"{name} = {value!r}: not a number") from None
+    if not (math.isfinite(x) and low <= x <= high):
+        raise _native.FescycleError(f"{name} = {value!r}: must be finite, in [{low:g}, {high:g}]")
+    return x
+
+
+def _subject(base: dict, given) -> dict:
+    """``base`` updated with the subject parameters ``given`` (a dict; keys of
+    :data:`NOMINAL_SUBJECT`, finite positive numbers)."""
+    if given is None:
+        return dict(base)
+    if not isinstance(given, dict):
+        raise _native.FescycleError(f"subject {given!r}: give a dict of {', '.join(NOMINAL_SUBJECT)}")
+    unknown = set(given) - set(NOMINAL_SUBJECT)
+    if unknown:
+        raise _native.FescycleError(f"unknown subject parameters {sorted(unknown)}; known: {', '.join(NOMINAL_SUBJECT)}")
+    out = dict(base)
+    for k, v in given.items():
+        out[k] = _number(f"subject {k}", v, 1e-9, 1e6)
+    return out
+
+
 def draw_subject(rng: np.random.Generator) -> dict:
     """A subject drawn uniformly within :data:`SUBJECT_RANGES`."""
     return {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in SUBJECT_RANGES.items()}
@@ -108,14 +139,30 @@ class _Core:
         self.dtype = np.dtype(observation_dtype)
         if self.dtype not in (np.float32, np.float64):
             raise _native.FescycleError(f"observation_dtype {self.dtype}: float32 or float64")
+        if isinstance(observations, str) or not all(isinstance(o, str) for o in observations):
+            raise _native.FescycleError(f"observations = {observations!r}: give a list of names, e.g. ['sin_crank', 'crank_speed']")
+        if len(observations) == 0:
+            raise _native.FescycleError(f"observations: name at least one of {', '.join(_SOURCES)}")
         unknown = [o for o in observations if o not in _SOURCES]
         if unknown:
             raise _native.FescycleError(f"unknown observations {unknown}; known: {', '.join(_SOURCES)}")
-        if not (action_period > 0 and episode_seconds > 0 and pulse_width_max > 0):
-            raise _native.FescycleError("action_period, episode_seconds and pulse_width_max must be positive")
+        _number("cadence_reference_rpm", cadence_reference_rpm, 0.0, 200.0)
+        _number("action_period", action_period, 0.005, 60.0)
+        _number("episode_seconds", episode_seconds, 0.005, 1e6)
+        _number("pulse_width_max", pulse_width_max, 1.0, 1000.0)
+        _number("stimulation_weight", stimulation_weight, 0.0, 1e6)
+        _number("fatigue_weight", fatigue_weight, 0.0, 1e6)
+        _number("stall_rpm", stall_rpm, -200.0, 200.0)
+        _number("stall_seconds", stall_seconds, 0.0, 1e6)
+        if episode_seconds < action_period:
+            raise _native.FescycleError(f"episode_seconds = {episode_seconds} is shorter than one action ({action_period} s)")
         steps = round(action_period / 0.005)
-        if steps < 1 or abs(steps * 0.005 - action_period) > 1e-9:
+        if abs(steps * 0.005 - action_period) > 1e-9:
             raise _native.FescycleError(f"action_period = {action_period} s must be a whole number of 5 ms communication steps")
+        if randomize is None:
+            randomize = subject is None
+        elif subject is not None and randomize:
+            raise _native.FescycleError("give subject= (a fixed subject) or randomize=True, not both")
         self.obs_names = list(observations)
         sources = sorted(set(_SOURCES[o] for o in self.obs_names) | {"bike.crank_speed", "muscle_right.vs_fitness", "muscle_left.vs_fitness"})
         self.actions = ["muscle_right.pulse_width", "muscle_left.pulse_width"] + (["bike.clutch_command"] if clutch_action else [])
@@ -128,8 +175,8 @@ class _Core:
         self.w_fat = fatigue_weight
         self.stall_rpm = stall_rpm
         self.stall_actions = max(1, round(stall_seconds / action_period))
-        self.randomize = randomize
-        self.subject = dict(NOMINAL_SUBJECT if subject is None else subject)
+        self.randomize = bool(randomize)
+        self.subject = _subject(NOMINAL_SUBJECT, subject)
         self.max_actions = self.native.max_actions
         bounded = {"sin_crank": (-1, 1), "cos_crank": (-1, 1), "right_fitness": (0, 1), "left_fitness": (0, 1), "clutch_engaged": (0, 1)}
         low = np.array([bounded.get(o, (-np.inf, np.inf))[0] for o in self.obs_names], dtype=np.float32)
@@ -167,16 +214,14 @@ class _Core:
             if i is not None or len(given) != self.n:
                 raise _native.FescycleError(f"options['subjects']: {len(given)} subjects for {len(idx)} systems (one per system, on a full reset)")
         for j, k in enumerate(idx):
-            subj = dict(self.subject)
             if "subjects" in options:
-                subj.update(given[j])
-            elif "subject" in options:
-                subj.update(options["subject"])
+                subj = _subject(self.subject, given[j])
+            elif options.get("subject") is not None:
+                subj = _subject(self.subject, options["subject"])
             elif self.randomize:
                 subj = draw_subject(rng)
-            unknown = set(subj) - set(NOMINAL_SUBJECT)
-            if unknown:
-                raise _native.FescycleError(f"unknown subject parameters {sorted(unknown)}; known: {', '.join(NOMINAL_SUBJECT)}")
+            else:
+                subj = dict(self.subject)
             self.subjects[k] = subj
         overrides = [subject_overrides(self.subjects[k]) for k in idx]
         if i is None:
@@ -187,7 +232,14 @@ class _Core:
         self.t[idx] = 0
 
     def clip(self, actions: np.ndarray) -> np.ndarray:
-        a = np.asarray(actions, dtype=np.float64).reshape(self.n, len(self.actions))
+        try:
+            a = np.asarray(actions, dtype=np.float64)
+        except (TypeError, ValueError) as e:
+            raise _native.FescycleError(f"actions {actions!r}: not numbers ({e})") from None
+        if a.size != self.n * len(self.actions):
+            want = (len(self.actions),) if self.n == 1 else (self.n, len(self.actions))
+            raise _native.FescycleError(f"actions of shape {a.shape}: expected {want} ({', '.join(self.actions)})")
+        a = a.reshape(self.n, len(self.actions))
         a = np.clip(np.nan_to_num(a, nan=0.0, posinf=self.pw_max, neginf=0.0), self.action_space.low, self.action_space.high)
         if a.shape[1] == 3:
             a[:, 2] = (a[:, 2] >= 0.5).astype(np.float64)
@@ -205,6 +257,9 @@ class _Core:
         reward = -((e / 10.0) ** 2 + self.w_stim * stim**2 + self.w_fat * np.maximum(before - after, 0.0))
         self.stalled = np.where(cadence < self.stall_rpm, self.stalled + 1, 0)
         self.t += 1
+        if active is not None:  # systems just reset by an autoreset took no step
+            self.stalled[~active] = 0
+            self.t[~active] = 0
         terminated = self.stalled >= self.stall_actions
         truncated = np.asarray(done, dtype=bool) & ~terminated
         return reward, terminated, truncated, e, stim
@@ -229,7 +284,7 @@ class FesCyclingEnv(gym.Env):
         fatigue_weight: float = 0.0,
         stall_rpm: float = 5.0,
         stall_seconds: float = 1.0,
-        randomize: bool = True,
+        randomize: Optional[bool] = None,
         subject: Optional[dict] = None,
         fmu_dir: Optional[str] = None,
         observation_dtype=np.float32,
@@ -251,7 +306,7 @@ class FesCyclingEnv(gym.Env):
         return self._core.features(self._core.raw)[0], {"subject": self.subject}
 
     def step(self, action):
-        r, term, trunc, e, stim = self._core.step(np.asarray(action)[None, :])
+        r, term, trunc, e, stim = self._core.step(action)
         obs = self._core.features(self._core.raw)[0]
         return obs, float(r[0]), bool(term[0]), bool(trunc[0]), {"cadence_error_rpm": float(e[0]), "stimulation": float(stim[0])}
 
@@ -266,7 +321,7 @@ class FesCyclingVectorEnv(gym.vector.VectorEnv):
     def __init__(self, num_envs: int, scenario: str = "ch4.5.2", *, jobs: Optional[int] = None, **kwargs):
         opts = dict(observations=DEFAULT_OBSERVATIONS, cadence_reference_rpm=35.0, action_period=0.05, episode_seconds=10.0,
                     clutch_action=False, pulse_width_max=500.0, stimulation_weight=0.1, fatigue_weight=0.0, stall_rpm=5.0,
-                    stall_seconds=1.0, randomize=True, subject=None, fmu_dir=None, observation_dtype=np.float32)
+                    stall_seconds=1.0, randomize=None, subject=None, fmu_dir=None, observation_dtype=np.float32)
         bad = set(kwargs) - set(opts)
         if bad:
             raise TypeError(f"unknown options {sorted(bad)}")

@@ -151,7 +151,11 @@ def rollout(env, thetas: np.ndarray, subjects: list[dict]) -> np.ndarray:
 def train(out: Path, generations: int = 40, population: int = 48, subjects: int = 8, seed: int = 0, elite_fraction: float = 0.2,
           jobs: Optional[int] = None, scenario: Optional[Path] = None, quiet: bool = False) -> dict:
     """CEM over the 24 pattern values; streamed, resumable (see the module docs)."""
+    if out.exists() and not out.is_dir():
+        raise FescycleError(f"--out {out}: a file, not a folder")
     out.mkdir(parents=True, exist_ok=True)
+    if scenario is not None and not Path(scenario).resolve().parent.is_dir():
+        raise FescycleError(f"--scenario {scenario}: its folder does not exist")
     # A rerun with the same settings resumes; with more generations it continues.
     config = {"population": population, "subjects": subjects, "seed": seed, "elite_fraction": elite_fraction}
     ckpt = out / "checkpoint.json"
@@ -159,13 +163,22 @@ def train(out: Path, generations: int = 40, population: int = 48, subjects: int 
     rng = np.random.default_rng(seed)
     mean, std = initial_distribution()
     start, best, best_score, wall = 0, mean.copy(), -math.inf, 0.0
-    if ckpt.is_file():
-        c = json.loads(ckpt.read_text())
-        if c["config"] != config:
-            raise FescycleError(f"{ckpt} was written with {c['config']}, not {config}: use another --out or delete it")
-        start, mean, std = c["generation"], np.array(c["mean"]), np.array(c["std"])
-        best, best_score, wall = np.array(c["best"]), c["best_score"], c["wall_time_s"]
-        rng.bit_generator.state = c["rng"]
+    if ckpt.exists():
+        try:
+            c = json.loads(ckpt.read_text())
+            conf = c["config"]
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise FescycleError(f"{ckpt} is not a checkpoint of `fescycle.learn train` ({type(e).__name__}: {e}): delete it or use another --out") from None
+        if conf != config:
+            raise FescycleError(f"{ckpt} was written with {conf}, not {config}: use another --out or delete it")
+        try:
+            start, mean, std = int(c["generation"]), np.array(c["mean"], dtype=float), np.array(c["std"], dtype=float)
+            best, best_score, wall = np.array(c["best"], dtype=float), float(c["best_score"]), float(c["wall_time_s"])
+            rng.bit_generator.state = c["rng"]
+            if mean.shape != (DIM,) or std.shape != (DIM,) or best.shape != (DIM,):
+                raise ValueError(f"vectors of {DIM} values expected")
+        except (KeyError, TypeError, ValueError) as e:
+            raise FescycleError(f"{ckpt} is damaged ({type(e).__name__}: {e}): delete it to start again") from None
     else:
         hist.write_text("generation,best_return,elite_mean_return,mean_policy_return,best_so_far,wall_time_s\n")
     subj = training_subjects(subjects, seed)
@@ -398,9 +411,11 @@ def main(argv=None) -> int:
     b.add_argument("--write", type=Path, metavar="README", help="replace <!-- results:gym-throughput --> in README")
     a = ap.parse_args(argv)
     try:
-        for k, least in (("generations", 1), ("population", 4), ("subjects", 1), ("held_out", 1)):
+        for k, least in (("generations", 1), ("population", 4), ("subjects", 1), ("held_out", 1), ("seconds", 1e-3)):
             if getattr(a, k, least) < least:
-                raise FescycleError(f"--{k.replace('_', '-')} = {getattr(a, k)}: at least {least}")
+                raise FescycleError(f"--{k.replace('_', '-')} = {getattr(a, k)}: at least {least:g}")
+        if getattr(a, "jobs", None) is not None and a.jobs < 1:
+            raise FescycleError(f"--jobs = {a.jobs}: at least 1")
         if a.cmd == "train":
             policy = train(a.out, a.generations, a.population, a.subjects, a.seed, jobs=a.jobs, scenario=a.scenario or a.out / "learned-pattern.toml")
             print(f"policy: {a.out / 'policy.json'}; scenario: {a.scenario or a.out / 'learned-pattern.toml'}")

@@ -22,12 +22,20 @@ struct Slot {
     system: System,
     /// Column of each observed variable in the system's recorded row.
     observe: Vec<usize>,
+    /// Why the system's last call failed; it steps again only after a good reset.
+    broken: Option<String>,
 }
+
+/// The most systems one environment holds (each takes about 0.4 MB: 10000 about 4 GB).
+const MAX_SYSTEMS: i64 = 10_000;
 
 /// N systems of one scenario, stepped together.
 #[pyclass(module = "fescycle._native")]
 pub struct VecEnv {
+    /// Taken with the GIL released (a call holds it while its systems step), so threads
+    /// sharing one environment take turns instead of deadlocking.
     slots: Mutex<Vec<Slot>>,
+    n: usize,
     scenario: Scenario,
     actions: Vec<String>,
     observations: Vec<String>,
@@ -50,7 +58,10 @@ impl VecEnv {
         let mut params = self.scenario.parameters.clone();
         let origin = std::path::Path::new("<reset overrides>");
         for (k, v) in overrides.iter() {
-            let name: String = k.extract()?;
+            let name: String = k.extract().map_err(|_| err(format!("reset overrides: a key {k} is not a str (instance.variable)")))?;
+            if self.actions.contains(&name) {
+                return Err(err(format!("reset overrides: {name} is an action; set it through step()")));
+            }
             let value: ParamValue = param_value(&name, &v)?;
             let set = batch::override_setting(&self.scenario, &name, value, origin).map_err(err)?;
             params.retain(|d| !(d.target.instance == set.instance && d.target.variable == set.variable));
@@ -84,26 +95,39 @@ impl VecEnv {
     fn new(
         py: Python<'_>,
         scenario: &str,
-        n: usize,
+        n: i64,
         actions: Vec<String>,
         observations: Vec<String>,
-        steps_per_action: u64,
+        steps_per_action: i64,
         stop_time: Option<f64>,
-        jobs: Option<usize>,
+        jobs: Option<i64>,
         fmu_dir: Option<PathBuf>,
     ) -> PyResult<VecEnv> {
-        if n == 0 || n > 100_000 {
-            return Err(err(format!("n = {n} systems: it must be in [1, 100000]")));
+        if !(1..=MAX_SYSTEMS).contains(&n) {
+            return Err(err(format!("n = {n} systems: give 1 to {MAX_SYSTEMS} (each takes about 0.4 MB)")));
         }
+        let n = n as usize;
         if observations.is_empty() {
             return Err(err("observations: name at least one variable"));
         }
-        if steps_per_action == 0 {
-            return Err(err("steps_per_action must be at least 1"));
+        if steps_per_action < 1 {
+            return Err(err(format!("steps_per_action = {steps_per_action}: it must be at least 1")));
         }
+        let steps_per_action = steps_per_action as u64;
+        let max_jobs = fescycle_experiments::MAX_JOBS as i64;
+        if let Some(j) = jobs.filter(|j| !(1..=max_jobs).contains(j)) {
+            return Err(err(format!("jobs = {j}: give 1 to {max_jobs} threads")));
+        }
+        let jobs = jobs.map(|j| (j as usize).min(n));
         let mut s = crate::load_scenario(scenario).map_err(err)?;
         if let Some(t) = stop_time {
             s.set_stop_time(t).map_err(err)?;
+        }
+        if steps_per_action > s.steps {
+            return Err(err(format!(
+                "steps_per_action = {steps_per_action}: more than the run's {} communication steps ({} s of {} s)",
+                s.steps, s.stop_time, s.step
+            )));
         }
         for a in &actions {
             let r = var_ref(a, "action")?;
@@ -132,14 +156,14 @@ impl VecEnv {
                 .iter()
                 .map(|o| system.column_index(o).ok_or_else(|| err(format!("observation {o} is not a variable the system can record"))))
                 .collect::<PyResult<Vec<_>>>()?;
-            slots.push(Slot { system, observe });
+            slots.push(Slot { system, observe, broken: None });
         }
-        Ok(VecEnv { slots: Mutex::new(slots), scenario: s, actions, observations, steps_per_action, pool })
+        Ok(VecEnv { slots: Mutex::new(slots), n, scenario: s, actions, observations, steps_per_action, pool })
     }
 
     /// The number of systems.
     fn __len__(&self) -> usize {
-        self.slots.lock().map(|s| s.len()).unwrap_or(0)
+        self.n
     }
 
     #[getter]
@@ -168,14 +192,14 @@ impl VecEnv {
     /// overrides on top of the scenario's (`instance.variable` -> value: one dict for every
     /// reset system, or with `i = None` a list of one dict per system), external inputs 0,
     /// initialise. In parallel. Returns the observations of the reset systems, row after row.
+    /// The overrides' names and units are checked before any system is touched; a system whose
+    /// reset fails (a value its FMU refuses) raises, naming it, and steps only after a good reset.
     #[pyo3(signature = (i=None, overrides=None))]
-    fn reset(&self, py: Python<'_>, i: Option<usize>, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
-        let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
-        let slots: &mut Vec<Slot> = &mut guard;
-        let n = slots.len();
+    fn reset(&self, py: Python<'_>, i: Option<i64>, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
+        let n = self.n;
         let range = match i {
-            Some(k) if k >= n => return Err(err(format!("system {k} does not exist: the environment has {n}"))),
-            Some(k) => k..k + 1,
+            Some(k) if k < 0 || k as usize >= n => return Err(err(format!("system {k} does not exist: the environment has {n} (0 to {})", n - 1))),
+            Some(k) => k as usize..k as usize + 1,
             None => 0..n,
         };
         let params: Vec<Vec<ParameterDecl>> = match overrides {
@@ -197,24 +221,36 @@ impl VecEnv {
         let nobs = self.observations.len();
         let mut out = vec![0.0; range.len() * nobs];
         let start = range.start;
-        let r: Result<(), (usize, fescycle::Error)> = py.detach(|| {
-            self.pool.install(|| {
-                slots[range.clone()].par_iter_mut().zip(out.par_chunks_mut(nobs)).enumerate().try_for_each(|(j, (slot, o))| {
-                    let p = &params[if params.len() == 1 { 0 } else { j }];
-                    let mut run = || -> fescycle::Result<()> {
-                        slot.system.reparameterise(p)?;
-                        for k in 0..slot.system.external_names().count() {
-                            slot.system.set_external(k, 0.0)?;
-                        }
-                        slot.system.begin()?;
-                        Self::observe(slot, o);
-                        Ok(())
-                    };
-                    run().map_err(|e| (start + j, e))
-                })
-            })
+        let r: Result<(), Vec<(usize, String)>> = py.detach(|| {
+            let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
+            let slots = &mut guard[range.clone()];
+            let one = |j: usize, slot: &mut Slot, o: &mut [f64]| -> Option<(usize, String)> {
+                let p = &params[if params.len() == 1 { 0 } else { j }];
+                let mut run = || -> fescycle::Result<()> {
+                    slot.system.reparameterise(p)?;
+                    for k in 0..slot.system.external_names().count() {
+                        slot.system.set_external(k, 0.0)?;
+                    }
+                    slot.system.begin()?;
+                    Self::observe(slot, o);
+                    Ok(())
+                };
+                let e = run().err().map(|e| e.to_string());
+                slot.broken = e.clone();
+                e.map(|e| (start + j, e))
+            };
+            let failed: Vec<(usize, String)> = if slots.len() == 1 || self.pool.current_num_threads() == 1 {
+                slots.iter_mut().zip(out.chunks_mut(nobs)).enumerate().filter_map(|(j, (slot, o))| one(j, slot, o)).collect()
+            } else {
+                self.pool.install(|| slots.par_iter_mut().zip(out.par_chunks_mut(nobs)).enumerate().filter_map(|(j, (slot, o))| one(j, slot, o)).collect())
+            };
+            if failed.is_empty() { Ok(()) } else { Err(failed) }
         });
-        r.map_err(|(k, e)| err(format!("reset of system {k}: {e}")))?;
+        r.map_err(|failed| {
+            let (k, e) = &failed[0];
+            let others = if failed.len() > 1 { format!(" ({} more systems failed too)", failed.len() - 1) } else { String::new() };
+            err(format!("reset of system {k}: {e}{others}; the other systems were reset, a failed one steps only after a good reset"))
+        })?;
         Ok(out)
     }
 
@@ -222,13 +258,12 @@ impl VecEnv {
     /// (flattened, row after row). Each system takes `steps_per_action` steps (fewer at its
     /// stop time); with `active`, only the systems marked true step (the others keep their
     /// state and return their current observations). Returns (observations, flattened N x
-    /// observations; done, per system: reached its stop time). A system whose FMU call fails
-    /// raises, naming it.
+    /// observations; done, per system: reached its stop time). Values are checked before any
+    /// system steps; a system whose FMU call fails raises, naming it (the others took their
+    /// step), and steps again only after a reset.
     #[pyo3(signature = (actions, active=None))]
     fn step(&self, py: Python<'_>, actions: Vec<f64>, active: Option<Vec<bool>>) -> PyResult<(Vec<f64>, Vec<bool>)> {
-        let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
-        let slots: &mut Vec<Slot> = &mut guard;
-        let n = slots.len();
+        let n = self.n;
         let na = self.actions.len();
         if actions.len() != n * na {
             return Err(err(format!("{} action values for {n} systems of {na} actions each (expected {})", actions.len(), n * na)));
@@ -244,28 +279,47 @@ impl VecEnv {
         let mut done = vec![false; n];
         let steps = self.steps_per_action;
         let active = active.as_deref();
-        let r: Result<(), (usize, fescycle::Error)> = py.detach(|| {
-            self.pool.install(|| {
-                slots
-                    .par_iter_mut()
-                    .zip(obs.par_chunks_mut(nobs))
-                    .zip(done.par_iter_mut())
-                    .enumerate()
-                    .try_for_each(|(i, ((slot, o), d))| {
-                        let mut run = || -> fescycle::Result<()> {
-                            if active.is_none_or(|a| a[i]) {
-                                for (k, a) in actions[i * na..(i + 1) * na].iter().enumerate() {
-                                    slot.system.set_external(k, *a)?;
-                                }
-                                slot.system.advance(steps)?;
-                            }
-                            *d = slot.system.finished();
-                            Self::observe(slot, o);
-                            Ok(())
-                        };
-                        run().map_err(|e| (i, e))
-                    })
-            })
+        let r: Result<(), (usize, String)> = py.detach(|| {
+            let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
+            let slots: &mut Vec<Slot> = &mut guard;
+            if let Some((k, why)) = slots.iter().enumerate().find_map(|(k, s)| {
+                s.broken.as_ref().filter(|_| active.is_none_or(|a| a[k])).map(|w| (k, w.clone()))
+            }) {
+                return Err((k, format!("it failed in an earlier call ({why}); reset it first")));
+            }
+            let one = |i: usize, slot: &mut Slot, o: &mut [f64], d: &mut bool| -> Result<(), (usize, String)> {
+                let mut run = || -> fescycle::Result<()> {
+                    if active.is_none_or(|a| a[i]) {
+                        for (k, a) in actions[i * na..(i + 1) * na].iter().enumerate() {
+                            slot.system.set_external(k, *a)?;
+                        }
+                        slot.system.advance(steps)?;
+                    }
+                    *d = slot.system.finished();
+                    Self::observe(slot, o);
+                    Ok(())
+                };
+                run().map_err(|e| {
+                    slot.broken = Some(e.to_string());
+                    (i, format!("{e}; the other systems took this step, reset this one before stepping it again"))
+                })
+            };
+            // Every system steps even if one fails (so "the others took this step" holds).
+            let failed: Vec<(usize, String)> = if n == 1 || self.pool.current_num_threads() == 1 {
+                // No hand-off to the pool's threads: one system (or one thread) runs here.
+                slots.iter_mut().zip(obs.chunks_mut(nobs)).zip(done.iter_mut()).enumerate().filter_map(|(i, ((slot, o), d))| one(i, slot, o, d).err()).collect()
+            } else {
+                self.pool.install(|| {
+                    slots
+                        .par_iter_mut()
+                        .zip(obs.par_chunks_mut(nobs))
+                        .zip(done.par_iter_mut())
+                        .enumerate()
+                        .filter_map(|(i, ((slot, o), d))| one(i, slot, o, d).err())
+                        .collect()
+                })
+            };
+            failed.into_iter().min_by_key(|f| f.0).map_or(Ok(()), Err)
         });
         r.map_err(|(i, e)| err(format!("system {i}: {e}")))?;
         Ok((obs, done))

@@ -149,3 +149,100 @@ def test_a_small_cem_run_trains_resumes_and_exports(tmp_path):
     text = (out / "s.toml").read_text()
     assert "law = 3" in text and "pattern_gain_12" in text
     assert json.loads((out / "policy.json").read_text())["config"]["generations"] == 2
+
+
+def test_threads_sharing_an_environment_take_turns():
+    import threading
+
+    native = fescycle._native.VecEnv("ch4.5.2", 8, ["muscle_right.pulse_width"], ["bike.crank_speed"], stop_time=100.0)
+    native.reset()
+    errors = []
+
+    def work():
+        try:
+            for _ in range(50):
+                native.step([100.0] * 8)
+            native.reset(0)
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, daemon=True) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=60)
+    assert not any(t.is_alive() for t in threads), "two threads stepping one environment deadlocked"
+    assert not errors, errors
+
+
+def test_a_failed_system_names_itself_and_steps_again_only_after_a_reset():
+    native = fescycle._native.VecEnv("ch4.5.2", 2, ["bike.load_torque"], ["bike.crank_speed"], jobs=1)
+    native.reset()
+    with pytest.raises(FescycleError, match="(?s)system 1: .*load_torque.*reset this one"):
+        native.step([0.0, 1e5])
+    with pytest.raises(FescycleError, match="system 1: it failed in an earlier call"):
+        native.step([0.0, 0.0])
+    native.step([0.0, 0.0], [True, False])  # the others still step
+    native.reset(1)
+    native.step([0.0, 0.0])
+    with pytest.raises(FescycleError, match="(?s)reset of system 1: .*body_mass"):
+        native.reset(None, [{"bike.body_mass": 60.0}, {"bike.body_mass": -5.0}])
+    with pytest.raises(FescycleError, match="is an action; set it through step"):
+        native.reset(0, {"bike.load_torque": 1.0})
+    for bad, message in [(dict(n=0), "give 1 to"), (dict(n=-3), "give 1 to"), (dict(jobs=0), "jobs = 0"), (dict(jobs=100000), "jobs = 100000"),
+                         (dict(steps_per_action=-1), "at least 1")]:
+        args = dict(scenario="ch4.5.2", n=1, actions=["bike.load_torque"], observations=["bike.crank_speed"]) | bad
+        with pytest.raises(FescycleError, match=message):
+            fescycle._native.VecEnv(**args)
+
+
+def test_a_fixed_subject_and_bad_options():
+    e = fg.FesCyclingEnv(subject={"body_mass": 60.0}, episode_seconds=1.0)
+    e.reset(seed=0)
+    assert e.subject == {**fg.NOMINAL_SUBJECT, "body_mass": 60.0}, "subject= fixes the subject (missing keys nominal)"
+    with pytest.raises(FescycleError, match="not both"):
+        fg.FesCyclingEnv(subject={"body_mass": 60.0}, randomize=True)
+    for bad, message in [(dict(cadence_reference_rpm=float("nan")), "cadence_reference_rpm"), (dict(pulse_width_max=1e300), "pulse_width_max"),
+                         (dict(stall_seconds=float("inf")), "stall_seconds"), (dict(observations=()), "at least one"),
+                         (dict(observations="sin_crank"), "a list of names"), (dict(action_period=float("inf")), "action_period")]:
+        with pytest.raises(FescycleError, match=message):
+            fg.FesCyclingEnv(**bad)
+    with pytest.raises(FescycleError, match="expected \\(2,\\)"):
+        e.step(5.0)
+    with pytest.raises(FescycleError, match="subject t_rec"):
+        e.reset(options={"subject": {"t_rec": "abc"}})
+
+
+def test_stall_counting_restarts_after_an_autoreset():
+    opts = dict(randomize=False, stall_rpm=40.0, stall_seconds=0.15, episode_seconds=5.0)
+
+    def lengths(step, reset, k):
+        out, n = [], 0
+        reset()
+        while len(out) < k:
+            term, trunc, counted = step()
+            n += counted
+            if term or trunc:
+                out.append(n)
+                n = 0
+        return out
+
+    single = fg.FesCyclingEnv(**opts)
+    zero = np.zeros(2, dtype=np.float32)
+    ended = {"v": False}
+
+    def single_step():
+        _, _, term, trunc, _ = single.step(zero)
+        if term or trunc:
+            single.reset()
+        return term, trunc, 1
+
+    vec = fg.FesCyclingVectorEnv(1, jobs=1, **opts)
+
+    def vec_step():
+        was = ended["v"]
+        _, _, term, trunc, _ = vec.step(zero[None, :])
+        ended["v"] = bool(term[0] or trunc[0])
+        return bool(term[0]), bool(trunc[0]), 0 if was else 1
+
+    assert lengths(vec_step, lambda: vec.reset(seed=0), 3) == lengths(single_step, lambda: single.reset(seed=0), 3)

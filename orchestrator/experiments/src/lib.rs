@@ -30,8 +30,16 @@ pub mod reference;
 pub mod results;
 pub mod sweep;
 
-/// A rayon pool of `jobs` threads (default: the number of cores).
+/// The most worker threads [`pool`] starts (each costs a stack and a start-up; more than a
+/// machine's cores only adds switching).
+pub const MAX_JOBS: usize = 1024;
+
+/// A rayon pool of `jobs` threads (default: the number of cores); 0 or more than
+/// [`MAX_JOBS`] is refused.
 pub fn pool(jobs: Option<usize>) -> fescycle::Result<rayon::ThreadPool> {
+    if let Some(j) = jobs.filter(|&j| j == 0 || j > MAX_JOBS) {
+        return Err(fescycle::Error::Tool { what: "experiment", message: format!("jobs = {j}: give 1 to {MAX_JOBS} worker threads") });
+    }
     let n = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)).max(1);
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
