@@ -6,9 +6,11 @@ Sugeno clutch logic) whose muscles' pulse widths are the agent's actions: the co
 FMU's pulse-width connections are cut and the agent drives ``muscle_right.pulse_width`` and
 ``muscle_left.pulse_width`` (us, in [0, ``pulse_width_max``]) every ``action_period``
 seconds; with ``clutch_action=True`` it drives ``bike.clutch_command`` too (engaged when the
-action is >= 0.5) instead of the controller's clutch logic. The controller FMU still runs and
-still gives the muscles their stimulation phases (the force-drop indicator counts stimuli per
-phase), so the fatigue bookkeeping is the thesis's.
+action is >= 0.5) instead of the controller's clutch logic. The controller FMU still runs
+(its clutch logic, its cadence error). Each muscle's ``stimulation_phase`` input, which the
+force-drop indicator (eq. 2.6) counts stimuli by, follows the agent's pulses (push while a
+pulse is given), as ``fes_controller``'s learned-pattern law 3 sets it; the muscles' fatigue
+(fitness) follows their activation either way.
 
 :class:`FesCyclingVectorEnv` steps N such systems per call in Rust (in parallel across
 cores), so Python's overhead is paid once per batch.
@@ -17,8 +19,8 @@ cores), so Python's overhead is paid once per batch.
 ``cos_crank`` (crank angle), ``crank_speed`` (rad/s), ``cadence_error`` (reference - cadence,
 rpm), ``right_knee_angle``, ``right_knee_speed``, ``left_knee_angle``, ``left_knee_speed``
 (rad, rad/s), ``right_fitness``, ``left_fitness`` (the vasti's fitness, 1 = rested),
-``flywheel_speed`` (rad/s), ``clutch_engaged`` (0/1); on request also ``crank_angle`` (rad)
-and ``cadence_reference`` (rad/s). ``observation_dtype=np.float64`` gives them unrounded
+``flywheel_speed`` (rad/s), ``clutch_engaged`` (0/1); on request also ``crank_angle`` (rad),
+``cadence_reference`` (rad/s) and ``right_force_drop``, ``left_force_drop`` (eq. 2.6). ``observation_dtype=np.float64`` gives them unrounded
 (``fescycle.learn`` uses that, so its agent computes exactly what the controller FMU does).
 
 **Reward** per action, following the thesis's objectives (cadence tracking, eq. 6.1;
@@ -80,10 +82,14 @@ _SOURCES = {
     "clutch_engaged": "bike.clutch_engaged",
     "crank_angle": "bike.crank_angle",
     "cadence_reference": "controller.cadence_reference",
+    "right_force_drop": "muscle_right.force_drop",
+    "left_force_drop": "muscle_left.force_drop",
 }
+_ON_REQUEST = ("crank_angle", "cadence_reference", "right_force_drop", "left_force_drop")
 #: The observations unless ``observations=`` says otherwise (``crank_angle``, rad in
-#: [0, 2 pi), and ``cadence_reference``, rad/s, can be asked for too).
-DEFAULT_OBSERVATIONS = tuple(o for o in _SOURCES if o not in ("crank_angle", "cadence_reference"))
+#: [0, 2 pi), ``cadence_reference``, rad/s, and the force-drop indicators
+#: ``right_force_drop``, ``left_force_drop`` (eq. 2.6) can be asked for too).
+DEFAULT_OBSERVATIONS = tuple(o for o in _SOURCES if o not in _ON_REQUEST)
 
 
 def subject_overrides(subject: dict) -> dict:
@@ -166,7 +172,9 @@ class _Core:
         self.obs_names = list(observations)
         sources = sorted(set(_SOURCES[o] for o in self.obs_names) | {"bike.crank_speed", "muscle_right.vs_fitness", "muscle_left.vs_fitness"})
         self.actions = ["muscle_right.pulse_width", "muscle_left.pulse_width"] + (["bike.clutch_command"] if clutch_action else [])
-        self.native = _native.VecEnv(scenario, n, self.actions, sources, steps, episode_seconds, jobs, fmu_dir)
+        # The agent's actions, then the muscles' stimulation phases derived from them.
+        phases = ["muscle_right.stimulation_phase", "muscle_left.stimulation_phase"]
+        self.native = _native.VecEnv(scenario, n, self.actions + phases, sources, steps, episode_seconds, jobs, fmu_dir)
         self.n = n
         self.src_index = {s: i for i, s in enumerate(sources)}
         self.reference = cadence_reference_rpm
@@ -203,11 +211,12 @@ class _Core:
             cols.append(x)
         return np.stack(cols, axis=1).astype(self.dtype)
 
-    def reset(self, i: Optional[int], rng: np.random.Generator, options: Optional[dict]):
-        """Reset system ``i`` (all with None). ``options``: ``subject`` (one subject for the
-        reset systems) or ``subjects`` (one per system, with ``i`` None); otherwise drawn
-        (``randomize``) or the fixed subject."""
-        idx = list(range(self.n)) if i is None else [i]
+    def reset(self, i, rng: np.random.Generator, options: Optional[dict]):
+        """Reset systems ``i`` (an index or a sorted list of them; all with None) in one
+        parallel call. ``options``: ``subject`` (one subject for the reset systems) or
+        ``subjects`` (one per system, with ``i`` None); otherwise drawn (``randomize``) or the
+        fixed subject."""
+        idx = list(range(self.n)) if i is None else ([int(i)] if np.isscalar(i) else [int(k) for k in i])
         options = options or {}
         if "subjects" in options:
             given = list(options["subjects"])
@@ -224,10 +233,7 @@ class _Core:
                 subj = dict(self.subject)
             self.subjects[k] = subj
         overrides = [subject_overrides(self.subjects[k]) for k in idx]
-        if i is None:
-            self.raw = np.asarray(self.native.reset(None, overrides)).reshape(self.n, -1)
-        else:
-            self.raw[i] = self.native.reset(i, overrides[0])
+        self.raw[idx] = np.asarray(self.native.reset(idx, overrides)).reshape(len(idx), -1)
         self.stalled[idx] = 0
         self.t[idx] = 0
 
@@ -248,7 +254,8 @@ class _Core:
     def step(self, actions: np.ndarray, active: Optional[np.ndarray] = None):
         a = self.clip(actions)
         before = self.raw[:, [self.src_index["muscle_right.vs_fitness"], self.src_index["muscle_left.vs_fitness"]]].sum(axis=1)
-        obs, done = self.native.step(a.ravel().tolist(), None if active is None else [bool(x) for x in active])
+        sent = np.hstack([a, (a[:, :2] > 0).astype(np.float64)])  # phases: 1 (push) while pulsing
+        obs, done = self.native.step(sent.ravel().tolist(), None if active is None else [bool(x) for x in active])
         self.raw = np.asarray(obs).reshape(self.n, -1)
         after = self.raw[:, [self.src_index["muscle_right.vs_fitness"], self.src_index["muscle_left.vs_fitness"]]].sum(axis=1)
         cadence = self.raw[:, self.src_index["bike.crank_speed"]] / RPM
@@ -346,8 +353,8 @@ class FesCyclingVectorEnv(gym.vector.VectorEnv):
 
     def step(self, actions):
         ended = np.flatnonzero(self._ended)
-        for k in ended:
-            self._core.reset(int(k), self.np_random, None)
+        if len(ended):
+            self._core.reset(ended.tolist(), self.np_random, None)  # one parallel call
         r, term, trunc, e, stim = self._core.step(np.asarray(actions), None if len(ended) == 0 else ~self._ended)
         r[self._ended] = 0.0
         term[self._ended] = False

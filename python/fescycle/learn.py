@@ -338,32 +338,36 @@ def compare_table(res: dict, policy: Optional[dict] = None) -> str:
 
 # ----- environment throughput -----
 
+def _push_arcs(obs: np.ndarray) -> np.ndarray:
+    """The benchmark's policy: 200 us on each leg over 10-150 deg of its own crank angle (from
+    the default observations' sin and cos), nothing elsewhere: the crank keeps turning."""
+    angle = np.mod(np.arctan2(obs[:, 0], obs[:, 1]), TAU)
+    own = np.stack([angle, np.mod(angle + math.pi, TAU)], axis=1)
+    return np.where((own > math.radians(10)) & (own < math.radians(150)), 200.0, 0.0).astype(np.float32)
+
+
 def bench(sizes=(1, 16, 256), seconds: float = 3.0, jobs: Optional[int] = None) -> list[dict]:
     """Environment steps per second (one step = one 50 ms action = 10 communication steps) of
-    the vectorised environment and of N single environments stepped one after the other."""
+    the vectorised environment and of N single environments stepped one after the other, both
+    driven by :func:`_push_arcs` (episodes of 10 s, reset when they end)."""
     from .gym import FesCyclingEnv, FesCyclingVectorEnv
 
-    rng = np.random.default_rng(0)
     res = []
     for n in sizes:
         venv = FesCyclingVectorEnv(n, jobs=jobs, randomize=False)
-        venv.reset(seed=0)
-        a = np.full((n, 2), 150.0, dtype=np.float32)
+        obs, _ = venv.reset(seed=0)
         count, t0 = 0, time.perf_counter()
         while time.perf_counter() - t0 < seconds:
-            venv.step(a)
+            obs, *_ = venv.step(_push_arcs(obs))
             count += n
         vec = count / (time.perf_counter() - t0)
         singles = [FesCyclingEnv(randomize=False) for _ in range(n)]
-        for e in singles:
-            e.reset(seed=int(rng.integers(1 << 30)))
-        a1 = np.array([150.0, 150.0], dtype=np.float32)
+        sobs = [e.reset(seed=0)[0] for e in singles]
         count, t0 = 0, time.perf_counter()
         while time.perf_counter() - t0 < seconds:
-            for e in singles:
-                _, _, term, trunc, _ = e.step(a1)
-                if term or trunc:
-                    e.reset()
+            for k, e in enumerate(singles):
+                o, _, term, trunc, _ = e.step(_push_arcs(sobs[k][None, :])[0])
+                sobs[k] = e.reset()[0] if term or trunc else o
             count += n
         one = count / (time.perf_counter() - t0)
         res.append({"n": n, "vectorised": vec, "one_at_a_time": one})
@@ -375,7 +379,7 @@ def bench_table(res: list[dict]) -> str:
     import platform
 
     lines = [
-        f"`fescycle/FesCycling-v0` on ch4.5.2, one step = one 50 ms action (10 co-simulation steps of 5 ms); "
+        f"`fescycle/FesCycling-v0` on ch4.5.2, one step = one 50 ms action (10 co-simulation steps of 5 ms), a push-arc policy in numpy; "
         f"{os.cpu_count()} cores, CPython {platform.python_version()}. Regenerate: `python -m fescycle.learn bench --write README.md`.",
         "",
         "| N systems | vectorised (steps/s) | one at a time (steps/s) | speed-up | simulated s per wall s |",

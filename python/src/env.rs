@@ -188,20 +188,34 @@ impl VecEnv {
         self.scenario.steps / self.steps_per_action
     }
 
-    /// Start an episode of system `i` (every system with `i = None`): fmi2Reset, parameter
-    /// overrides on top of the scenario's (`instance.variable` -> value: one dict for every
-    /// reset system, or with `i = None` a list of one dict per system), external inputs 0,
-    /// initialise. In parallel. Returns the observations of the reset systems, row after row.
+    /// Start an episode of system `i` (an index, a list of indices, or every system with
+    /// `i = None`): fmi2Reset, parameter overrides on top of the scenario's (`instance.variable`
+    /// -> value: one dict for every reset system, or a list of one dict per reset system),
+    /// external inputs 0, initialise. In parallel. Returns the observations of the reset
+    /// systems, row after row, in the order of their indices.
     /// The overrides' names and units are checked before any system is touched; a system whose
     /// reset fails (a value its FMU refuses) raises, naming it, and steps only after a good reset.
     #[pyo3(signature = (i=None, overrides=None))]
-    fn reset(&self, py: Python<'_>, i: Option<i64>, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
+    fn reset(&self, py: Python<'_>, i: Option<&Bound<'_, PyAny>>, overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
         let n = self.n;
-        let range = match i {
-            Some(k) if k < 0 || k as usize >= n => return Err(err(format!("system {k} does not exist: the environment has {n} (0 to {})", n - 1))),
-            Some(k) => k as usize..k as usize + 1,
-            None => 0..n,
+        let picked: Vec<i64> = match i {
+            None => (0..n as i64).collect(),
+            Some(x) if x.is_none() => (0..n as i64).collect(),
+            Some(x) => match x.extract::<i64>() {
+                Ok(k) => vec![k],
+                Err(_) => x.extract::<Vec<i64>>().map_err(|_| err("reset: i is a system index, a list of them, or None (every system)"))?,
+            },
         };
+        if let Some(k) = picked.iter().find(|&&k| k < 0 || k as usize >= n) {
+            return Err(err(format!("system {k} does not exist: the environment has {n} (0 to {})", n - 1)));
+        }
+        let mut want = vec![false; n];
+        for &k in &picked {
+            if std::mem::replace(&mut want[k as usize], true) {
+                return Err(err(format!("reset: system {k} is named twice")));
+            }
+        }
+        let count = picked.len();
         let params: Vec<Vec<ParameterDecl>> = match overrides {
             None => vec![self.scenario.parameters.clone()],
             Some(o) if o.is_none() => vec![self.scenario.parameters.clone()],
@@ -210,21 +224,23 @@ impl VecEnv {
                 Err(_) => {
                     let list: Vec<Bound<'_, PyDict>> = o
                         .extract()
-                        .map_err(|_| err("reset overrides: give a dict (instance.variable -> value) or a list of dicts, one per system"))?;
-                    if i.is_some() || list.len() != n {
-                        return Err(err(format!("reset overrides: a list of {} dicts for {} systems (a list needs i = None and one dict per system)", list.len(), range.len())));
+                        .map_err(|_| err("reset overrides: give a dict (instance.variable -> value) or a list of dicts, one per reset system"))?;
+                    if list.len() != count {
+                        return Err(err(format!("reset overrides: {} dicts for {count} reset systems (one per reset system)", list.len())));
                     }
-                    list.iter().map(|d| self.parameters_with(d)).collect::<PyResult<_>>()?
+                    // In index order, as the systems are visited.
+                    let mut order: Vec<usize> = (0..count).collect();
+                    order.sort_by_key(|&j| picked[j]);
+                    order.iter().map(|&j| self.parameters_with(&list[j])).collect::<PyResult<_>>()?
                 }
             },
         };
         let nobs = self.observations.len();
-        let mut out = vec![0.0; range.len() * nobs];
-        let start = range.start;
+        let mut out = vec![0.0; count * nobs];
         let r: Result<(), Vec<(usize, String)>> = py.detach(|| {
             let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
-            let slots = &mut guard[range.clone()];
-            let one = |j: usize, slot: &mut Slot, o: &mut [f64]| -> Option<(usize, String)> {
+            let mut slots: Vec<(usize, &mut Slot)> = guard.iter_mut().enumerate().filter(|(k, _)| want[*k]).collect();
+            let one = |j: usize, (index, slot): &mut (usize, &mut Slot), o: &mut [f64]| -> Option<(usize, String)> {
                 let p = &params[if params.len() == 1 { 0 } else { j }];
                 let mut run = || -> fescycle::Result<()> {
                     slot.system.reparameterise(p)?;
@@ -237,7 +253,7 @@ impl VecEnv {
                 };
                 let e = run().err().map(|e| e.to_string());
                 slot.broken = e.clone();
-                e.map(|e| (start + j, e))
+                e.map(|e| (*index, e))
             };
             let failed: Vec<(usize, String)> = if slots.len() == 1 || self.pool.current_num_threads() == 1 {
                 slots.iter_mut().zip(out.chunks_mut(nobs)).enumerate().filter_map(|(j, (slot, o))| one(j, slot, o)).collect()

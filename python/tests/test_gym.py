@@ -109,17 +109,23 @@ def test_the_numpy_pattern_is_the_controllers_law_3():
     over = {f"controller.pattern_base_{k + 1}": float(theta[k]) for k in range(12)}
     over.update({f"controller.pattern_gain_{k + 1}": float(theta[12 + k]) for k in range(12)})
     ours = fescycle.run("ch4.5.2", stop_time=3.0, **{"controller.law": 3, **over}).data
-    env = learn.make_env(1, episode_seconds=3.0)
+    env = fg.FesCyclingVectorEnv(1, observations=learn.OBSERVATIONS + ("right_force_drop",), action_period=0.005, episode_seconds=3.0,
+                                 randomize=False, observation_dtype=np.float64)
     obs, _ = env.reset(options={"subjects": [fg.NOMINAL_SUBJECT]})
+    drops = []
     speeds, pws = [], []
     for _ in range(env._core.max_actions):
         a = learn.policy_actions(theta[None, :], obs)
         pws.append(a[0])
         obs, *_ = env.step(a)
         speeds.append(env._core.raw[0, env._core.src_index["bike.crank_speed"]])
+        drops.append(obs[0, 3])
     speeds = np.array(speeds)
     theirs = ours["bike.crank_speed"].to_numpy()[1 : len(speeds) + 1]
     assert np.abs(speeds - theirs).max() <= 1e-12, np.abs(speeds - theirs).max()
+    # The muscles' stimulation phases follow the pulses, as law 3 sets them: the same force drop.
+    fd = ours["muscle_right.force_drop"].to_numpy()[1 : len(speeds) + 1]
+    assert np.abs(np.array(drops) - fd).max() <= 1e-12 and fd.min() < 0
     for leg, name in enumerate(("right", "left")):
         pw_fmu = ours[f"controller.{name}_pulse_width"].to_numpy()[1 : len(speeds) + 1]
         assert np.abs(np.array(pws)[:, leg] - pw_fmu).max() <= 1e-9, name
@@ -246,3 +252,16 @@ def test_stall_counting_restarts_after_an_autoreset():
         return bool(term[0]), bool(trunc[0]), 0 if was else 1
 
     assert lengths(vec_step, lambda: vec.reset(seed=0), 3) == lengths(single_step, lambda: single.reset(seed=0), 3)
+
+
+def test_reset_of_a_list_of_systems_maps_each_override_to_its_system():
+    acts, obs = ["muscle_right.pulse_width", "muscle_left.pulse_width"], ["bike.crank_speed"]
+    v = fescycle._native.VecEnv("ch4.5.2", 3, acts, obs, jobs=2)
+    v.reset()
+    v.reset([2, 0], [{"bike.body_mass": 60.0}, {"bike.body_mass": 85.0}])
+    after, _ = v.step([300.0, 0.0] * 3)
+    for k, mass in [(0, 85.0), (1, 70.0), (2, 60.0)]:
+        one = fescycle._native.VecEnv("ch4.5.2", 1, acts, obs)
+        one.reset(0, {"bike.body_mass": mass})
+        assert one.step([300.0, 0.0])[0][0] == after[k], k
+    assert len({after[0], after[1], after[2]}) == 3
