@@ -96,6 +96,11 @@ def test_bad_settings_name_themselves():
     native = fescycle._native.VecEnv("ch4.5.2", 1, ["muscle_right.pulse_width"], ["bike.crank_speed"])
     with pytest.raises(FescycleError, match="must be finite"):
         native.step([float("nan")])
+    phase = fescycle._native.VecEnv("ch4.5.2", 1, ["muscle_right.stimulation_phase"], ["bike.crank_speed"])
+    with pytest.raises(FescycleError, match="an Integer input takes values within"):
+        phase.step([1e300])
+    with pytest.raises(FescycleError, match="an external input must be an input"):
+        fescycle._native.VecEnv("ch4.5.2", 1, ["bike.crank_angle"], ["bike.crank_speed"])
     with pytest.raises(FescycleError, match="no instance 'muscle'"):
         fescycle._native.VecEnv("ch4.5.2", 1, ["muscle.pulse_width"], ["bike.crank_speed"])
 

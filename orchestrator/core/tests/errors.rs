@@ -123,7 +123,7 @@ fn connection_into_an_output() {
     let d = tmp();
     let text = example_text().replace("to = \"muscle_right.pulse_width\"", "to = \"muscle_right.applied_pulse_width\"");
     let e = build_error(d.path(), &text);
-    assert!(e.contains("key `connections[0].to`: muscle_right.applied_pulse_width is a output: a connection must end at an input"), "{e}");
+    assert!(e.contains("key `connections[0].to`: muscle_right.applied_pulse_width is an output: a connection must end at an input"), "{e}");
 }
 
 #[test]

@@ -135,6 +135,12 @@ impl Models {
     }
 }
 
+/// "a parameter", "an input", "an output".
+fn with_article(word: &str) -> String {
+    let vowel = word.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {word}", if vowel { "an" } else { "a" })
+}
+
 /// An FMU archive opened once per process while any system uses it: systems built from the
 /// same file (unchanged since: same length and modification time) share its extracted folder
 /// and loaded library, each with its own instances (our FMUs and FMI 2.0 allow several
@@ -187,8 +193,8 @@ struct Plan {
     /// (instance, type, value reference) of each recorded column.
     record: Vec<(usize, VarType, u32)>,
     columns: Vec<Column>,
-    /// (`instance.variable`, slot in the table values) of each external input.
-    externals: Vec<(String, usize)>,
+    /// (`instance.variable`, slot in the table values, type) of each external input.
+    externals: Vec<(String, usize, VarType)>,
 }
 
 #[derive(Default)]
@@ -295,7 +301,8 @@ impl Plan {
                     return Err(bad(format!("{} is not a finite number", Num(x))));
                 }
                 if !v.in_range(x) {
-                    return Err(bad(format!("{} {} is outside the declared range {}", Num(x), v.unit, v.range_text())));
+                    let unit = if v.unit.is_empty() { String::new() } else { format!(" {}", v.unit) };
+                    return Err(bad(format!("{}{unit} is outside the declared range {}", Num(x), v.range_text())));
                 }
                 pp.real.0.push(v.vr);
                 pp.real.1.push(x);
@@ -362,7 +369,7 @@ impl Plan {
             return Err(Error::Causality {
                 at: c.to.at.clone(),
                 variable: c.to.to_string(),
-                causality: format!("a {}", causality_name(tv.causality)),
+                causality: with_article(causality_name(tv.causality)),
                 why: "a connection must end at an input".into(),
             });
         }
@@ -418,7 +425,7 @@ impl Plan {
             return Err(Error::Causality {
                 at: r.at.clone(),
                 variable: r.to_string(),
-                causality: format!("a {}", causality_name(tv.causality)),
+                causality: with_article(causality_name(tv.causality)),
                 why: "an external input must be an input".into(),
             });
         }
@@ -430,7 +437,7 @@ impl Plan {
         }
         let slot = self.table_values;
         self.table_values += 1;
-        self.externals.push((r.to_string(), slot));
+        self.externals.push((r.to_string(), slot, tv.ty));
         self.inputs.push((ti, tv, PendingSrc::Table(slot)));
         Ok(())
     }
@@ -453,7 +460,7 @@ impl Plan {
                 return Err(Error::Causality {
                     at: target.at.clone(),
                     variable: target.to_string(),
-                    causality: format!("a {}", causality_name(tv.causality)),
+                    causality: with_article(causality_name(tv.causality)),
                     why: "an input table drives inputs only".into(),
                 });
             }

@@ -215,7 +215,7 @@ pub struct System {
     warning_count: u64,
     last_run: RunStats,
     /// (`instance.variable`, slot in `table_values`) of each external input.
-    externals: Vec<(String, usize)>,
+    externals: Vec<(String, usize, fmi2_import::VarType)>,
     /// The next communication point of interactive stepping ([`System::advance`]).
     cursor: u64,
 }

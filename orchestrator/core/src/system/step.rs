@@ -304,22 +304,25 @@ impl System {
 
     /// The index of an external input ([`crate::scenario::Scenario::external`]) by name.
     pub fn external_index(&self, name: &str) -> Option<usize> {
-        self.externals.iter().position(|(n, _)| n == name)
+        self.externals.iter().position(|(n, _, _)| n == name)
     }
 
     /// The external inputs' names, in index order.
     pub fn external_names(&self) -> impl Iterator<Item = &str> {
-        self.externals.iter().map(|(n, _)| n.as_str())
+        self.externals.iter().map(|(n, _, _)| n.as_str())
     }
 
     /// Set external input `k` for the following steps (an Integer input takes the value
     /// rounded, a Boolean one `value != 0`). A non-finite value is refused.
     pub fn set_external(&mut self, k: usize, value: f64) -> Result<()> {
-        let Some(&(ref name, slot)) = self.externals.get(k) else {
+        let Some(&(ref name, slot, ty)) = self.externals.get(k) else {
             return Err(Error::Tool { what: "external input", message: format!("no external input {k} (the system has {})", self.externals.len()) });
         };
         if !value.is_finite() {
             return Err(Error::Tool { what: "external input", message: format!("{name} = {value}: a value must be finite") });
+        }
+        if ty == fmi2_import::VarType::Integer && value.round().abs() > i32::MAX as f64 {
+            return Err(Error::Tool { what: "external input", message: format!("{name} = {value}: an Integer input takes values within +-{}", i32::MAX) });
         }
         self.table_values[slot] = value;
         Ok(())
