@@ -41,6 +41,7 @@ environment; an autoreset draws (or keeps the fixed subject) as a plain reset do
 
 from __future__ import annotations
 
+import inspect
 import math
 from typing import Optional, Sequence
 
@@ -139,9 +140,9 @@ class _Core:
     """What the single and the vector environment share: the native systems, the spaces,
     the observation and reward arithmetic (vectorised over systems)."""
 
-    def __init__(self, n, scenario, observations, cadence_reference_rpm, action_period, episode_seconds,
+    def __init__(self, n, scenario, jobs, *, observations, cadence_reference_rpm, action_period, episode_seconds,
                  clutch_action, pulse_width_max, stimulation_weight, fatigue_weight, stall_rpm, stall_seconds,
-                 randomize, subject, jobs, fmu_dir, observation_dtype=np.float32):
+                 randomize, subject, fmu_dir, observation_dtype):
         self.dtype = np.dtype(observation_dtype)
         if self.dtype not in (np.float32, np.float64):
             raise _native.FescycleError(f"observation_dtype {self.dtype}: float32 or float64")
@@ -296,9 +297,11 @@ class FesCyclingEnv(gym.Env):
         fmu_dir: Optional[str] = None,
         observation_dtype=np.float32,
     ):
-        self._core = _Core(1, scenario, observations, cadence_reference_rpm, action_period, episode_seconds, clutch_action,
-                           pulse_width_max, stimulation_weight, fatigue_weight, stall_rpm, stall_seconds, randomize, subject, 1, fmu_dir,
-                           observation_dtype)
+        self._core = _Core(1, scenario, 1, observations=observations, cadence_reference_rpm=cadence_reference_rpm,
+                           action_period=action_period, episode_seconds=episode_seconds, clutch_action=clutch_action,
+                           pulse_width_max=pulse_width_max, stimulation_weight=stimulation_weight, fatigue_weight=fatigue_weight,
+                           stall_rpm=stall_rpm, stall_seconds=stall_seconds, randomize=randomize, subject=subject, fmu_dir=fmu_dir,
+                           observation_dtype=observation_dtype)
         self.observation_space = self._core.observation_space
         self.action_space = self._core.action_space
 
@@ -326,17 +329,12 @@ class FesCyclingVectorEnv(gym.vector.VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int, scenario: str = "ch4.5.2", *, jobs: Optional[int] = None, **kwargs):
-        opts = dict(observations=DEFAULT_OBSERVATIONS, cadence_reference_rpm=35.0, action_period=0.05, episode_seconds=10.0,
-                    clutch_action=False, pulse_width_max=500.0, stimulation_weight=0.1, fatigue_weight=0.0, stall_rpm=5.0,
-                    stall_seconds=1.0, randomize=None, subject=None, fmu_dir=None, observation_dtype=np.float32)
+        # The options and their defaults are FesCyclingEnv's.
+        opts = {k: p.default for k, p in inspect.signature(FesCyclingEnv.__init__).parameters.items() if p.kind is p.KEYWORD_ONLY}
         bad = set(kwargs) - set(opts)
         if bad:
             raise TypeError(f"unknown options {sorted(bad)}")
-        opts.update(kwargs)
-        self._core = _Core(num_envs, scenario, opts["observations"], opts["cadence_reference_rpm"], opts["action_period"],
-                           opts["episode_seconds"], opts["clutch_action"], opts["pulse_width_max"], opts["stimulation_weight"],
-                           opts["fatigue_weight"], opts["stall_rpm"], opts["stall_seconds"], opts["randomize"], opts["subject"],
-                           jobs, opts["fmu_dir"], opts["observation_dtype"])
+        self._core = _Core(num_envs, scenario, jobs, **{**opts, **kwargs})
         self.num_envs = num_envs
         self.single_observation_space = self._core.observation_space
         self.single_action_space = self._core.action_space

@@ -8,10 +8,10 @@
 //! The systems share each FMU's extracted folder and loaded library (one unzip and `dlopen`
 //! per FMU per process) and have their own instances.
 
-use crate::{build_options, err, param_value};
-use fescycle::scenario::{ParamValue, ParameterDecl, Scenario, VarRef};
+use crate::{build_options, err, settings_from};
+use fescycle::scenario::{ParameterDecl, Scenario, VarRef};
 use fescycle::system::System;
-use fescycle_experiments::batch;
+use fescycle_experiments::experiment;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -55,23 +55,24 @@ fn var_ref(name: &str, what: &str) -> PyResult<VarRef> {
 impl VecEnv {
     /// The scenario's parameters with `overrides` (`instance.variable` -> value) applied.
     fn parameters_with(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Vec<ParameterDecl>> {
-        let mut params = self.scenario.parameters.clone();
-        let origin = std::path::Path::new("<reset overrides>");
-        for (k, v) in overrides.iter() {
-            let name: String = k.extract().map_err(|_| err(format!("reset overrides: a key {k} is not a str (instance.variable)")))?;
-            if self.actions.contains(&name) {
-                return Err(err(format!("reset overrides: {name} is an action; set it through step()")));
-            }
-            let value: ParamValue = param_value(&name, &v)?;
-            let set = batch::override_setting(&self.scenario, &name, value, origin).map_err(err)?;
-            params.retain(|d| !(d.target.instance == set.instance && d.target.variable == set.variable));
-            params.push(ParameterDecl {
-                target: VarRef { instance: set.instance, variable: set.variable, at: set.at.clone() },
-                value: set.value,
-                value_at: set.at,
-            });
+        let settings = settings_from(&self.scenario, overrides, "<reset overrides>")?;
+        if let Some(st) = settings.iter().find(|st| self.actions.iter().any(|a| a.split_once('.') == Some((st.instance.as_str(), st.variable.as_str())))) {
+            return Err(err(format!("reset overrides: {}.{} is an action; set it through step()", st.instance, st.variable)));
         }
+        let mut params = self.scenario.parameters.clone();
+        experiment::apply_to(&mut params, &settings);
         Ok(params)
+    }
+
+    /// `f` on every item, in parallel on the pool, or inline (no hand-off to the pool's
+    /// threads) for one item or a one-thread pool; every item runs even if some fail. Returns
+    /// the failures, in item order.
+    fn each<T: Send>(&self, items: Vec<T>, f: impl Fn(T) -> Option<(usize, String)> + Sync + Send) -> Vec<(usize, String)> {
+        if items.len() <= 1 || self.pool.current_num_threads() == 1 {
+            items.into_iter().filter_map(f).collect()
+        } else {
+            self.pool.install(|| items.into_par_iter().filter_map(f).collect())
+        }
     }
 
     fn observe(slot: &mut Slot, out: &mut [f64]) {
@@ -239,8 +240,8 @@ impl VecEnv {
         let mut out = vec![0.0; count * nobs];
         let r: Result<(), Vec<(usize, String)>> = py.detach(|| {
             let mut guard = self.slots.lock().unwrap_or_else(|p| p.into_inner());
-            let mut slots: Vec<(usize, &mut Slot)> = guard.iter_mut().enumerate().filter(|(k, _)| want[*k]).collect();
-            let one = |j: usize, (index, slot): &mut (usize, &mut Slot), o: &mut [f64]| -> Option<(usize, String)> {
+            let items: Vec<_> = guard.iter_mut().enumerate().filter(|(k, _)| want[*k]).zip(out.chunks_mut(nobs)).enumerate().collect();
+            let failed = self.each(items, |(j, ((index, slot), o))| {
                 let p = &params[if params.len() == 1 { 0 } else { j }];
                 let mut run = || -> fescycle::Result<()> {
                     slot.system.reparameterise(p)?;
@@ -253,13 +254,8 @@ impl VecEnv {
                 };
                 let e = run().err().map(|e| e.to_string());
                 slot.broken = e.clone();
-                e.map(|e| (*index, e))
-            };
-            let failed: Vec<(usize, String)> = if slots.len() == 1 || self.pool.current_num_threads() == 1 {
-                slots.iter_mut().zip(out.chunks_mut(nobs)).enumerate().filter_map(|(j, (slot, o))| one(j, slot, o)).collect()
-            } else {
-                self.pool.install(|| slots.par_iter_mut().zip(out.par_chunks_mut(nobs)).enumerate().filter_map(|(j, (slot, o))| one(j, slot, o)).collect())
-            };
+                e.map(|e| (index, e))
+            });
             if failed.is_empty() { Ok(()) } else { Err(failed) }
         });
         r.map_err(|failed| {
@@ -303,7 +299,9 @@ impl VecEnv {
             }) {
                 return Err((k, format!("it failed in an earlier call ({why}); reset it first")));
             }
-            let one = |i: usize, slot: &mut Slot, o: &mut [f64], d: &mut bool| -> Result<(), (usize, String)> {
+            // Every system steps even if one fails (so "the others took this step" holds).
+            let items: Vec<_> = slots.iter_mut().zip(obs.chunks_mut(nobs)).zip(done.iter_mut()).enumerate().collect();
+            let failed = self.each(items, |(i, ((slot, o), d))| {
                 let mut run = || -> fescycle::Result<()> {
                     if active.is_none_or(|a| a[i]) {
                         for (k, a) in actions[i * na..(i + 1) * na].iter().enumerate() {
@@ -315,27 +313,12 @@ impl VecEnv {
                     Self::observe(slot, o);
                     Ok(())
                 };
-                run().map_err(|e| {
+                run().err().map(|e| {
                     slot.broken = Some(e.to_string());
                     (i, format!("{e}; the other systems took this step, reset this one before stepping it again"))
                 })
-            };
-            // Every system steps even if one fails (so "the others took this step" holds).
-            let failed: Vec<(usize, String)> = if n == 1 || self.pool.current_num_threads() == 1 {
-                // No hand-off to the pool's threads: one system (or one thread) runs here.
-                slots.iter_mut().zip(obs.chunks_mut(nobs)).zip(done.iter_mut()).enumerate().filter_map(|(i, ((slot, o), d))| one(i, slot, o, d).err()).collect()
-            } else {
-                self.pool.install(|| {
-                    slots
-                        .par_iter_mut()
-                        .zip(obs.par_chunks_mut(nobs))
-                        .zip(done.par_iter_mut())
-                        .enumerate()
-                        .filter_map(|(i, ((slot, o), d))| one(i, slot, o, d).err())
-                        .collect()
-                })
-            };
-            failed.into_iter().min_by_key(|f| f.0).map_or(Ok(()), Err)
+            });
+            failed.into_iter().next().map_or(Ok(()), Err)
         });
         r.map_err(|(i, e)| err(format!("system {i}: {e}")))?;
         Ok((obs, done))

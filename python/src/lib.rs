@@ -132,16 +132,23 @@ fn load_scenario(scenario: &str) -> fescycle::Result<Scenario> {
     fescycle::ssp::load(&path)
 }
 
-/// The scenario with `overrides` (`instance.variable` -> value) and `stop_time` applied.
-fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>) -> PyResult<Scenario> {
-    let mut s = load_scenario(scenario).map_err(err)?;
-    let origin = Path::new("<overrides>");
+/// `overrides` (`instance.variable` -> value) read and resolved against `scenario` as
+/// settings; `origin` names them in messages (`<overrides>`).
+fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &str) -> PyResult<Vec<Setting>> {
+    let origin = Path::new(origin);
     let mut settings = Vec::new();
     for (k, v) in overrides.iter() {
         let name: String = k.extract().map_err(|_| PyTypeError::new_err("override names must be strings \"instance.variable\""))?;
         let value = param_value(&name, &v)?;
-        settings.push(batch::override_setting(&s, &name, value, origin).map_err(err)?);
+        settings.push(batch::override_setting(scenario, &name, value, origin).map_err(err)?);
     }
+    Ok(settings)
+}
+
+/// The scenario with `overrides` (`instance.variable` -> value) and `stop_time` applied.
+fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>) -> PyResult<Scenario> {
+    let mut s = load_scenario(scenario).map_err(err)?;
+    let settings = settings_from(&s, overrides, "<overrides>")?;
     experiment::apply(&mut s, &settings);
     if let Some(t) = stop_time {
         s.set_stop_time(t).map_err(err)?;

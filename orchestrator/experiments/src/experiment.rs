@@ -757,7 +757,7 @@ pub fn apply(s: &mut Scenario, settings: &[Setting]) {
 }
 
 /// Apply settings to a parameter list (replacing earlier values of the same variable).
-fn apply_to(parameters: &mut Vec<ParameterDecl>, settings: &[Setting]) {
+pub fn apply_to(parameters: &mut Vec<ParameterDecl>, settings: &[Setting]) {
     for st in settings {
         parameters.retain(|p| !(p.target.instance == st.instance && p.target.variable == st.variable));
         parameters.push(ParameterDecl {
