@@ -73,5 +73,5 @@ fn plant_eval(b: divan::Bencher) {
     let plant = plant();
     let u = Inputs { right_knee_extension_torque: 10.0, ..Default::default() };
     let x = plant.x;
-    b.bench_local(|| black_box(plant.eval(black_box(&x), plant.coupling, 0.0, &u)));
+    b.bench_local(|| black_box(plant.eval(black_box(&x), plant.clutch.coupling, 0.0, &u)));
 }

@@ -1,5 +1,5 @@
-//! Bearing friction, flywheel, gear and clutch parameters (thesis chapters 2.4, 5.2, 5.4,
-//! Appendix A.3-A.4; SPEC section 4).
+//! Bearing friction, flywheel and gear parameters (thesis chapters 2.4, 5.2, 5.4, Appendix
+//! A.3.1, A.4).
 //!
 //! - Crank bearing: the thesis's vN4D ball-bearing friction, rotational coefficient 0.0015 at
 //!   an effective radius 0.01 m (ch. 2.4): `T = mu * r_b * F_n`. vN4D used the bearing
@@ -15,50 +15,10 @@
 //!   ideal gear (efficiency h = 1, as the thesis assumes), referred inertia `I_f / R^2`
 //!   (eq. 5.11 / A.25). The flywheel torque is `R` times the crank-side clutch torque
 //!   (eq. A.17-A.18).
-//! - Clutch (`clutch_model`):
-//!   - 0 `rigid`: the thesis's on/off rigid constraint (speeds equalised within the step);
-//!   - 1 `friction`: a friction-plate clutch (Appendix A.3.2; beyond the thesis) whose
-//!     engagement follows the command with a first-order lag `clutch_time_constant` and whose
-//!     transmitted torque is limited to `engagement * clutch_torque_capacity`;
-//!   - 2 `electromagnetic` (the default): a dry single-face electromagnetic clutch. The coil
-//!     current `i` (0..1 of its rated value) follows the command with `clutch_time_constant`
-//!     when energised and `clutch_release_time_constant` when de-energised; the armature
-//!     pulls in when `i` rises to `clutch_pull_in_current` and drops out when it falls to
-//!     `clutch_drop_out_current` (hysteresis); while pulled in the clutch transmits up to
-//!     `i * clutch_torque_capacity`, slipping until the speeds meet. The pull-in time is the
-//!     dead time of the data sheets, the drop-out time their release time.
 //!
-//!   Defaults, from the data sheet of the Miki Pulley 102 micro electromagnetic clutches
-//!   (24 V DC, size 05, 2.4 N m: armature pull-in t_a = 12 ms, torque build-up t_p = 31 ms,
-//!   release t_d = 40 ms): tau_on = 0.02 s and pull-in at 0.5 give pull-in after
-//!   `0.02 ln 2` = 13.9 ms and 80 % torque at 32 ms; tau_off = 0.03 s and drop-out at 0.25
-//!   give release after `0.03 ln 4` = 41.6 ms. The capacity, 10 N m on the crank side, holds
-//!   the referred 5 kg flywheel against the crank accelerations of FES cycling (of the order
-//!   of the knee torques); clutches of that size are slower than the 2.4 N m one (the Miki
-//!   series' times grow with size), so these times are at the fast end. With them a command
-//!   shorter than 13.9 ms never engages the clutch, and every engagement lasts at least
-//!   `0.03 ln(0.5 / 0.25)` = 20.8 ms: no engagement is shorter than the clutch's response.
+//! The clutch between crank and flywheel, with its parameters, is in [`crate::clutch`].
 
 use serde::{Deserialize, Serialize};
-
-/// Clutch model (FMU parameter `clutch_model`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ClutchModel {
-    Rigid,
-    Friction,
-    Electromagnetic,
-}
-
-impl fmi2_export::Bind<i32> for ClutchModel {
-    fn bind(i: i32) -> Result<Self, String> {
-        match i {
-            0 => Ok(ClutchModel::Rigid),
-            1 => Ok(ClutchModel::Friction),
-            2 => Ok(ClutchModel::Electromagnetic),
-            _ => Err("allowed 0 (rigid), 1 (friction), 2 (electromagnetic)".into()),
-        }
-    }
-}
 
 /// Regularised Coulomb friction torque `t0 * tanh(w / ws)`.
 #[inline]
@@ -108,7 +68,7 @@ impl BearingParams {
     }
 }
 
-/// Flywheel, gear and clutch (FMU parameters).
+/// Flywheel and gear (FMU parameters).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FlywheelParams {
     /// false: no flywheel, the clutch command is ignored.
@@ -121,18 +81,6 @@ pub struct FlywheelParams {
     pub gear_ratio: f64,
     /// Flywheel bearing friction (N m), 0.005.
     pub friction_torque: f64,
-    pub clutch_model: ClutchModel,
-    /// Friction clutch torque capacity on the crank side (N m), 10.
-    pub clutch_torque_capacity: f64,
-    /// Friction clutch engagement / electromagnetic coil energising time constant (s), 0.02.
-    pub clutch_time_constant: f64,
-    /// Electromagnetic clutch coil de-energising time constant (s), 0.03.
-    pub clutch_release_time_constant: f64,
-    /// Electromagnetic clutch: coil current (fraction of rated) at which the armature pulls
-    /// in, 0.5.
-    pub clutch_pull_in_current: f64,
-    /// Electromagnetic clutch: coil current at which the armature drops out, 0.25.
-    pub clutch_drop_out_current: f64,
 }
 
 impl Default for FlywheelParams {
@@ -143,36 +91,11 @@ impl Default for FlywheelParams {
             radius: 0.2,
             gear_ratio: 0.83,
             friction_torque: 0.005,
-            clutch_model: ClutchModel::Electromagnetic,
-            clutch_torque_capacity: 10.0,
-            clutch_time_constant: 0.02,
-            clutch_release_time_constant: 0.03,
-            clutch_pull_in_current: 0.5,
-            clutch_drop_out_current: 0.25,
         }
     }
 }
 
 impl FlywheelParams {
-    /// The coil time constant with the command on or off (the friction model's lag is
-    /// symmetric).
-    pub fn coil_time_constant(&self, on: bool) -> f64 {
-        if on || self.clutch_model != ClutchModel::Electromagnetic {
-            self.clutch_time_constant
-        } else {
-            self.clutch_release_time_constant
-        }
-    }
-
-    /// Pull-in time from a de-energised coil: the clutch's response time (s).
-    pub fn clutch_response_time(&self) -> f64 {
-        match self.clutch_model {
-            ClutchModel::Rigid => 0.0,
-            ClutchModel::Friction => self.clutch_time_constant * 2f64.ln(),
-            ClutchModel::Electromagnetic => -self.clutch_time_constant * (1.0 - self.clutch_pull_in_current).ln(),
-        }
-    }
-
     /// Solid-disc inertia `m r^2 / 2` (eq. 5.5).
     pub fn inertia(&self) -> f64 {
         0.5 * self.mass * self.radius * self.radius
@@ -186,24 +109,12 @@ impl FlywheelParams {
         pos("flywheel_mass", self.mass, 1000.0, "kg")?;
         pos("flywheel_radius", self.radius, 5.0, "m")?;
         pos("gear_ratio", self.gear_ratio, 100.0, "")?;
-        pos("clutch_time_constant", self.clutch_time_constant, 100.0, "s")?;
-        pos("clutch_release_time_constant", self.clutch_release_time_constant, 100.0, "s")?;
-        let (up, down) = (self.clutch_pull_in_current, self.clutch_drop_out_current);
-        if !(up > 0.0 && up < 1.0 && down > 0.0 && down <= up) {
-            return Err(format!(
-                "clutch_pull_in_current = {up} and clutch_drop_out_current = {down} are invalid: need 0 < drop-out <= pull-in < 1"
-            ));
-        }
         if !(self.gear_ratio >= 0.01) {
             return Err(format!("gear_ratio = {} is invalid: allowed range [0.01, 100]", self.gear_ratio));
         }
-        for (name, v) in [
-            ("flywheel_friction_torque", self.friction_torque),
-            ("clutch_torque_capacity", self.clutch_torque_capacity),
-        ] {
-            if !(v.is_finite() && (0.0..=1e4).contains(&v)) {
-                return Err(format!("{name} = {v} N.m is invalid: allowed range [0, 10000] N.m"));
-            }
+        let (name, v) = ("flywheel_friction_torque", self.friction_torque);
+        if !(v.is_finite() && (0.0..=1e4).contains(&v)) {
+            return Err(format!("{name} = {v} N.m is invalid: allowed range [0, 10000] N.m"));
         }
         Ok(())
     }

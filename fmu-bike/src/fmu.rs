@@ -1,4 +1,5 @@
-//! FMI 2.0 adapter of `fes_bike` (variable names and units of INTERFACES.md).
+//! FMI 2.0 adapter of `fes_bike` (its variables, names and units as the repository's
+//! `modelDescriptions/fes_bike.xml` lists them, which is drafted from the declarations below).
 //!
 //! Every variable is declared once below (`fmi2_export::fmu_variables!`): its value reference
 //! (`vr::<name>`), its row of the variable table and, for parameters and inputs, the field of
@@ -7,7 +8,8 @@
 //! inputs by value reference, advances the [`Plant`] and writes every output. No lookups by
 //! name and no allocation while stepping.
 
-use crate::dynamics::{Coupling, Inputs, Plant, PlantParams, E_CL, E_DISS, E_EL, W_DRV, W_LOAD, W_MUS};
+use crate::clutch::Coupling;
+use crate::dynamics::{Inputs, Plant, PlantParams, TH, THF, W, WF};
 use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -55,11 +57,11 @@ fmi2_export::fmu_variables! {
         /// Flywheel bearing friction torque (regularised Coulomb)
         18 flywheel_friction_torque: Real = 0.005, unit = "N.m", min = 0.0, max = 10000.0 => flywheel.friction_torque;
         /// 0 rigid (the thesis's momentum-conserving lock), 1 friction (first-order lag, torque capacity, slip), 2 electromagnetic (coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet)
-        19 clutch_model: Integer = 2, min = 0.0, max = 2.0 => flywheel.clutch_model;
+        19 clutch_model: Integer = 2, min = 0.0, max = 2.0 => clutch.clutch_model;
         /// Friction and electromagnetic clutch torque capacity at rated current, crank side
-        20 clutch_torque_capacity: Real = 10.0, unit = "N.m", min = 0.0, max = 10000.0 => flywheel.clutch_torque_capacity;
+        20 clutch_torque_capacity: Real = 10.0, unit = "N.m", min = 0.0, max = 10000.0 => clutch.clutch_torque_capacity;
         /// Friction clutch engagement time constant; electromagnetic: coil time constant when energised (pull-in after tau ln(1 / (1 - pull-in current)))
-        21 clutch_time_constant: Real = 0.02, unit = "s", min = 1e-4, max = 100.0 => flywheel.clutch_time_constant;
+        21 clutch_time_constant: Real = 0.02, unit = "s", min = 1e-4, max = 100.0 => clutch.clutch_time_constant;
         /// 0 free, 1 crank driven at drive_cadence (reference knee trajectories, thesis ch. 3.2)
         22 drive_mode: Integer = 0, min = 0.0, max = 1.0 => drive_mode;
         /// Crank speed in drive mode
@@ -81,11 +83,11 @@ fmi2_export::fmu_variables! {
         /// Internal fixed-step integrator: 5 Dormand-Prince 5th order (default), 4 classic RK4
         31 integrator_order: Integer = 5, min = 4.0, max = 5.0 => integrator_order;
         /// Electromagnetic clutch: coil time constant when de-energised (release after tau ln(pull-in current / drop-out current) from pull-in)
-        32 clutch_release_time_constant: Real = 0.03, unit = "s", min = 1e-4, max = 100.0 => flywheel.clutch_release_time_constant;
+        32 clutch_release_time_constant: Real = 0.03, unit = "s", min = 1e-4, max = 100.0 => clutch.clutch_release_time_constant;
         /// Electromagnetic clutch: coil current (fraction of rated) at which the armature pulls in and torque appears
-        33 clutch_pull_in_current: Real = 0.5, min = 0.01, max = 0.99 => flywheel.clutch_pull_in_current;
+        33 clutch_pull_in_current: Real = 0.5, min = 0.01, max = 0.99 => clutch.clutch_pull_in_current;
         /// Electromagnetic clutch: coil current at which the armature drops out and torque vanishes (at most the pull-in current)
-        34 clutch_drop_out_current: Real = 0.25, min = 0.01, max = 0.99 => flywheel.clutch_drop_out_current;
+        34 clutch_drop_out_current: Real = 0.25, min = 0.01, max = 0.99 => clutch.clutch_drop_out_current;
     }
     inputs -> Inputs {
         /// Right quadriceps knee extension torque
@@ -193,23 +195,23 @@ pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
     let ev = plant.eval_now(u);
     let x = &plant.x;
     let p = &plant.p;
-    let th = x[crate::dynamics::TH];
+    let th = x[TH];
     let mut wrapped = th.rem_euclid(2.0 * PI);
     if wrapped >= 2.0 * PI {
         wrapped = 0.0;
     }
-    let w = x[crate::dynamics::W];
-    let wf = x[crate::dynamics::WF];
+    let w = x[W];
+    let wf = x[WF];
     let rr = p.flywheel.gear_ratio;
     let pose = &ev.pose;
-    let coupled = p.flywheel.enabled && plant.coupling == Coupling::Locked;
+    let coupled = p.flywheel.enabled && plant.clutch.coupling == Coupling::Locked;
     v.set_real(vr::crank_angle, wrapped);
     v.set_real(vr::crank_angle_unwrapped, th);
     v.set_real(vr::crank_speed, w);
     v.set_real(vr::crank_acceleration, ev.crank_acceleration);
     v.set_real(vr::flywheel_speed, wf);
     v.set_real(vr::flywheel_speed_referred, rr * wf);
-    v.set_real(vr::flywheel_angle, x[crate::dynamics::THF]);
+    v.set_real(vr::flywheel_angle, x[THF]);
     v.set_real(vr::right_knee_angle, pose.right.knee.v);
     v.set_real(vr::right_knee_speed, ev.joint_speeds[0]);
     v.set_real(vr::right_hip_angle, pose.right.hip.v);
@@ -224,26 +226,23 @@ pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
     v.set_real(vr::effective_inertia, eff);
     v.set_real(vr::muscle_power, ev.muscle_power);
     v.set_real(vr::flywheel_power, i_f * ev.flywheel_acceleration * wf);
-    let e_fly = 0.5 * i_f * wf * wf;
-    v.set_real(vr::flywheel_energy, e_fly);
-    let ke = 0.5 * pose.inertia * w * w + e_fly;
-    let pe = p.gravity * pose.mass_height.v;
-    v.set_real(vr::kinetic_energy, ke);
-    v.set_real(vr::potential_energy, pe);
-    v.set_real(vr::elastic_energy, x[E_EL]);
-    v.set_real(vr::dissipated_energy, x[E_DISS]);
-    v.set_real(vr::clutch_dissipated_energy, x[E_CL]);
-    v.set_real(vr::muscle_work, x[W_MUS]);
-    v.set_real(vr::load_work, x[W_LOAD]);
-    v.set_real(vr::drive_work, x[W_DRV]);
-    let total = ke + pe + x[E_EL] + x[E_DISS] + x[E_CL] - x[W_MUS] + x[W_LOAD] - x[W_DRV];
-    v.set_real(vr::energy_balance_error, total - plant.energy0);
+    let e = plant.energy_at(pose);
+    v.set_real(vr::flywheel_energy, e.flywheel);
+    v.set_real(vr::kinetic_energy, e.kinetic);
+    v.set_real(vr::potential_energy, e.potential);
+    v.set_real(vr::elastic_energy, e.elastic);
+    v.set_real(vr::dissipated_energy, e.dissipated);
+    v.set_real(vr::clutch_dissipated_energy, e.clutch_dissipated);
+    v.set_real(vr::muscle_work, e.muscle_work);
+    v.set_real(vr::load_work, e.load_work);
+    v.set_real(vr::drive_work, e.drive_work);
+    v.set_real(vr::energy_balance_error, e.balance_error);
     v.set_boolean(vr::clutch_engaged, plant.engaged());
-    v.set_integer(vr::clutch_engagements, plant.engagements.min(i32::MAX as u32) as i32);
-    v.set_integer(vr::clutch_commands, plant.commands.min(i32::MAX as u32) as i32);
+    v.set_integer(vr::clutch_engagements, plant.clutch.engagements.min(i32::MAX as u32) as i32);
+    v.set_integer(vr::clutch_commands, plant.clutch.commands.min(i32::MAX as u32) as i32);
     v.set_real(vr::clutch_capacity, plant.capacity_now());
     v.set_real(vr::clutch_torque, ev.clutch_torque);
-    v.set_real(vr::clutch_engagement, plant.engagement);
+    v.set_real(vr::clutch_engagement, plant.clutch.engagement);
     v.set_real(vr::drive_torque, ev.drive_torque);
 }
 

@@ -46,7 +46,7 @@ fn rigid_clutch_conserves_momentum_and_records_the_loss() {
             let formula = 0.5 * ic * ifr / (ic + ifr) * slip * slip;
             let recorded = real(&mut inst, vr::clutch_dissipated_energy) - e_cl0;
             assert!((recorded - formula).abs() <= 1e-12 * (1.0 + formula), "loss {recorded} vs {formula}");
-            let jump = inst.model().plant().unwrap().last_jump.unwrap();
+            let jump = inst.model().plant().unwrap().clutch.last_jump.unwrap();
             assert!((jump.crank_speed_before - w).abs() < 1e-15 && (jump.flywheel_speed_before - wf).abs() < 1e-15);
             let mom = jump.momentum_before.abs().max(1e-3);
             assert!((jump.momentum_after - jump.momentum_before).abs() <= 1e-12 * mom);
@@ -106,9 +106,9 @@ fn friction_clutch_respects_its_capacity() {
     let plant = inst.model().plant().unwrap();
     println!(
         "friction clutch: max |T|/capacity at outputs {max_ratio:.6}, largest stage excess {:.3e} N m, locked {locked_samples}, slipping {slipping_samples}",
-        plant.max_capacity_excess
+        plant.clutch.max_capacity_excess
     );
-    assert!(plant.max_capacity_excess <= 1e-9 * cap, "stage excess {}", plant.max_capacity_excess);
+    assert!(plant.clutch.max_capacity_excess <= 1e-9 * cap, "stage excess {}", plant.clutch.max_capacity_excess);
     assert!(locked_samples > 50 && slipping_samples > 50);
     assert!(real(&mut inst, vr::clutch_dissipated_energy) > 0.0);
     assert!(max_ratio > 0.999, "capacity reached while slipping");
@@ -176,7 +176,7 @@ fn electromagnetic_clutch_pulls_in_and_releases_as_its_data_sheet_says() {
         }
         let err = real(&mut inst, vr::energy_balance_error);
         let plant = inst.model().plant().unwrap();
-        (engaged, plant.engagements, plant.commands, err, max_ratio)
+        (engaged, plant.clutch.engagements, plant.clutch.commands, err, max_ratio)
     };
     // On for 0.2 s from t = 0, then off.
     let (engaged, n, commands, err, _) = run(&|k| k < 2000, 4000);
