@@ -1,18 +1,17 @@
-//! Winter anthropometrics of the seated humanoid's legs (thesis chapter 2.3, Tables 2.1-2.3;
-//! SPEC section 4).
+//! Winter anthropometrics of the seated humanoid's legs (thesis chapter 2.3, Tables 2.1-2.3).
 //!
 //! Lengths are fractions of body height H, masses fractions of body mass M:
 //! thigh 0.245 H / 0.100 M (Table 2.1 "pelvis and thigh"), shank 0.246 H / 0.0465 M,
 //! foot height 0.039 H, foot length 0.152 H, foot 0.0145 M. Centre of mass 0.433 of the
 //! segment length from the proximal joint for thigh and shank (Table 2.3). Radii of gyration
 //! about the centre of mass 0.323 (thigh), 0.302 (shank), 0.475 (foot) of the segment length
-//! (Winter 1990; not printed in the thesis, given by SPEC section 4).
+//! (Winter 1990, the source of the thesis's tables, which do not print them).
 //!
-//! The foot is rigid with the shank at 90 deg (ankle-foot orthosis). Its centre of mass is
-//! 0.25 foot length forward of the ankle along the foot (SPEC section 4). Table 2.3 lists
-//! 0.5 S for the foot, measured along the heel-toe line from the heel; with the ankle about
-//! a quarter foot length ahead of the heel these are nearly the same point, and SPEC's
-//! wording is what is implemented.
+//! The foot is rigid with the shank at 90 deg (the ankle-foot orthosis of thesis ch. 2.3).
+//! Its centre of mass is placed 0.25 foot length forward of the ankle along the foot.
+//! Table 2.3 lists 0.5 S for the foot, measured along the heel-toe line from the heel; with
+//! the ankle about a quarter foot length ahead of the heel these are nearly the same point,
+//! and the ankle-referred placement is what is implemented.
 
 use serde::{Deserialize, Serialize};
 

@@ -4,7 +4,7 @@
 //! the legs is computed once as a jet from `theta`, so the joint Jacobians
 //! `d(phi)/d(theta)`, the crank-referred inertia `I(theta)` and its exact derivative
 //! `I'(theta)` come out of the closed-form kinematics without finite differences. The
-//! exactness of `I'` is what makes the integrated energy balance close (see `dynamics`).
+//! exactness of `I'` is what makes the integrated energy balance close (see `energy`).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 

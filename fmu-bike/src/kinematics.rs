@@ -1,8 +1,8 @@
-//! Planar closed-chain kinematics of the two legs and the crank (thesis chapters 2.3-2.4,
-//! SPEC sections 3-4), with the crank-referred inertia `I(theta)` (thesis eq. 5.3 measures
-//! it as 0.04 N m / crank acceleration) and its exact derivative.
+//! Planar closed-chain kinematics of the two legs and the crank (thesis chapters 2.3-2.4),
+//! with the crank-referred inertia `I(theta)` (thesis eq. 5.3 measures it as 0.04 N m / crank
+//! acceleration) and its exact derivative.
 //!
-//! Conventions (SPEC section 3): hip joint at the origin, x forward, y up. Right pedal
+//! Conventions: hip joint at the origin, x forward, y up. Right pedal
 //! `P(theta) = C + r (-cos theta, sin theta)` (theta = 0: right crank arm pointing back toward
 //! the hip, 90 deg top, 180 deg farthest forward); the left pedal is at theta + pi.
 //! Each leg: thigh hip -> knee (length `L1`); a rigid shank-foot (ankle-foot orthosis) with
@@ -33,11 +33,11 @@ pub struct Geometry {
     /// Body mass M (kg), thesis 70.
     pub body_mass: f64,
     /// Trunk inclination back from vertical (rad). Default 60 deg: the semi-supine posture
-    /// of the thesis's experiments (SPEC section 4 asks for a documented choice in 45-60 deg;
-    /// the prototype of this system used 60 deg). It puts the hip at 58-95 deg flexion over
-    /// the revolution at the default crank position (knee 57-109 deg), where the Edrich
-    /// passive hip moment (eq. 4.14) is moderate; an upright trunk (0) gives 118-155 deg and
-    /// the paraplegic hip moments stall the crank; 45 deg gives 73-110 deg.
+    /// of the thesis's isometric experiment (45-60 deg, thesis ch. 2.8.1; the prototype of
+    /// this system used 60 deg). It puts the hip at 58-95 deg flexion over the revolution at the default
+    /// crank position (knee 57-109 deg), where the Edrich passive hip moment (eq. 4.14) is
+    /// moderate; an upright trunk (0) gives 118-155 deg and the paraplegic hip moments stall
+    /// the crank; 45 deg gives 73-110 deg.
     pub trunk_recline: f64,
     /// Crank centre relative to the hip (m), thesis best position (0.70, 0.00) (ch. 5.5).
     pub crank_x: f64,
@@ -46,13 +46,14 @@ pub struct Geometry {
     pub crank_length: f64,
     /// Pedal spindle offset perpendicular to the shank axis, toward the toes (m), 0.
     pub pedal_forward_offset: f64,
-    /// Crank, pedals and shaft about the crank axis (kg m^2), 0.01 (SPEC section 4).
+    /// Crank, pedals and shaft about the crank axis (kg m^2), 0.01: this model's estimate (the
+    /// thesis gives the parts' dimensions, ch. 2.4, not their inertia).
     pub crank_assembly_inertia: f64,
     /// Smallest knee flexion the leg may reach over the revolution (rad). Default 25 deg.
     ///
     /// The thesis (ch. 5.5) found crank_x = 0.80 m unpedallable with a 0.14 m crank and
-    /// 0.75 m "almost extended". With the SPEC geometry the leg reaches 0.954 m, so 0.80 m is
-    /// geometrically reachable (knee 19.7 deg at 180 deg crank angle) but only near the
+    /// 0.75 m "almost extended". With the default geometry the leg reaches 0.954 m, so 0.80 m
+    /// is geometrically reachable (knee 19.7 deg at 180 deg crank angle) but only near the
     /// fully-extended toggle position. 25 deg, the low end of the usual 25-35 deg knee
     /// flexion at bottom dead centre, reproduces the thesis's finding (0.75 m: 42 deg,
     /// accepted; 0.80 m: rejected). 0 gives the purely geometric limit.
@@ -355,7 +356,7 @@ mod tests {
             (lo, hi)
         };
         let (lo0, hi0) = range(0.0);
-        // SPEC section 4: upright trunk 118-155 deg
+        // upright trunk: 118-155 deg (see `Geometry::trunk_recline`)
         assert!(lo0 > 110.0 && hi0 < 160.0, "{lo0} {hi0}");
         let (lo60, hi60) = range(60.0);
         assert!(lo60 > 50.0 && hi60 < 110.0, "{lo60} {hi60}");

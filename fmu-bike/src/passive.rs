@@ -1,4 +1,4 @@
-//! Passive joint moments (SPEC section 4; thesis chapter 4.2.3).
+//! Passive joint moments (thesis chapter 4.2.3, eq. 4.14-4.15, Table 4.1).
 //!
 //! - Elastic: the paraplegic double-exponential model of Edrich et al. (2000), thesis
 //!   eq. 4.14 with the coefficients of Table 4.1. Angles in degrees (flexion positive,
@@ -15,7 +15,7 @@
 //!
 //! The knee moment depends on the hip angle (e8), so the elastic field is not a gradient:
 //! "elastic energy" is the integrated work done against the elastic moments (see
-//! `dynamics`), not a potential function of the angles.
+//! `energy`), not a potential function of the angles.
 
 use serde::{Deserialize, Serialize};
 
