@@ -1,6 +1,7 @@
 //! The thesis's inertia measurement (eq. 5.3, ch. 5.2) reproduced through the FMU's inputs:
 //! gravity off, crank at rest, 0.04 N m on the crank, I = 0.04 / crank acceleration.
-//! Compared with `shared/data/crank_inertia_x0.70_y0.00.csv` (thesis Appendix B, Table B.3).
+//! Compared with `tests/data/crank_inertia_x0.70_y0.00.csv`, the thesis's I(theta) at the crank
+//! position (0.70, 0.00) m (thesis Appendix B, Table B.3).
 
 mod common;
 use common::*;
@@ -8,7 +9,7 @@ use fmi2_export::{Instance, Status};
 use fmu_bike::fmu::{vr, BikeFmu};
 
 fn csv() -> Vec<(f64, f64)> {
-    // A copy of shared/data/crank_inertia_x0.70_y0.00.csv, kept in the repository.
+    // The thesis's Table B.3 column for (0.70, 0.00), as printed there (see the file's header).
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/crank_inertia_x0.70_y0.00.csv");
     let text = std::fs::read_to_string(path).expect("reference CSV");
     text.lines()
