@@ -9,7 +9,7 @@ mod common;
 use common::*;
 use fescycle::system::{BuildOptions, System};
 use fescycle::run::{run_system, RunOptions};
-use fescycle_cli::figures::{self as plots, draw_run, Decimator, FigureOptions};
+use fescycle_cli::figures::{self as plots, draw_run, Decimator, FigureOptions, Marks};
 use fescycle::scenario::{ParamValue, Scenario};
 use std::path::Path;
 
@@ -210,19 +210,20 @@ fn line_and_scatter_charts_for_other_modules() {
     let a: Vec<(f64, f64)> = (0..20).map(|k| (k as f64 * 0.1, (k as f64 * 0.3).sin())).collect();
     let b: Vec<(f64, f64)> = a.iter().map(|p| (p.0, p.1 * 0.5)).collect();
     let svg = d.path().join("sweep/rmse.svg");
-    plots::line_chart(&svg, "Cadence RMSE vs gear ratio", "gear ratio R (-)", "cadence RMSE (rpm)", &[("fuzzy", &a), ("boolean", &b)])
+    plots::xy_chart(&svg, Marks::Lines, "Cadence RMSE vs gear ratio", "gear ratio R (-)", "cadence RMSE (rpm)", &[("fuzzy", &a), ("boolean", &b)])
         .unwrap();
     let texts = svg_texts(&svg);
     for w in ["Cadence RMSE vs gear ratio", "gear ratio R (-)", "cadence RMSE (rpm)", "fuzzy", "boolean"] {
         has(&texts, w, &svg);
     }
+    assert_eq!(std::fs::read_to_string(&svg).unwrap().matches("<circle").count(), 0, "lines draw no markers");
     let png = d.path().join("pareto.png");
-    plots::scatter_chart(&png, "Pareto front", "1 / efficiency (-)", "cadence RMSE (rpm)", &[("front", &a)]).unwrap();
+    plots::xy_chart(&png, Marks::Points, "Pareto front", "1 / efficiency (-)", "cadence RMSE (rpm)", &[("front", &a)]).unwrap();
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     let svg = d.path().join("pareto.svg");
-    plots::scatter_chart(&svg, "Pareto front", "1 / efficiency (-)", "cadence RMSE (rpm)", &[("front", &a)]).unwrap();
+    plots::xy_chart(&svg, Marks::Points, "Pareto front", "1 / efficiency (-)", "cadence RMSE (rpm)", &[("front", &a)]).unwrap();
     let circles = std::fs::read_to_string(&svg).unwrap().matches("<circle").count();
     assert!(circles >= a.len(), "{circles} markers");
-    let e = plots::line_chart(&d.path().join("x.pdf"), "t", "x", "y", &[("a", &a)]).unwrap_err().to_string();
+    let e = plots::xy_chart(&d.path().join("x.pdf"), Marks::Lines, "t", "x", "y", &[("a", &a)]).unwrap_err().to_string();
     assert!(e.contains("x.pdf") && e.contains(".svg or .png"), "{e}");
 }

@@ -8,6 +8,7 @@ use fescycle::{Error, Result};
 use fescycle_experiments::experiment::{Experiment, OptimizeSpec, SweepSpec};
 use fescycle_experiments::fit::{Fit, Point};
 use fescycle_experiments::inertia::{Series, Table};
+use super::Marks;
 use fes_optim::Run;
 use std::path::{Path, PathBuf};
 
@@ -17,6 +18,13 @@ pub fn sweep(exp: &Experiment, spec: &SweepSpec, table: &Path, dir: &Path) -> Re
     let mut f = draw_figures(spec, table, dir, &header)?;
     f.extend(draw_referred_inertia_figures(exp, spec, table, dir, &header)?);
     Ok(f)
+}
+
+/// The rows of a sweep table (`sweep.csv`) read back.
+fn read_table(table: &Path) -> Result<Vec<csv::StringRecord>> {
+    let mut rdr = csv::Reader::from_path(table)
+        .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
+    Ok(rdr.records().filter_map(|r| r.ok()).collect())
 }
 
 /// A Real parameter of the experiment's base scenario (fixed overrides applied), in the
@@ -48,9 +56,7 @@ fn draw_referred_inertia_figures(
     let (mass, radius) = (col("flywheel_mass"), col("flywheel_radius"));
     let m0 = base_real(exp, "bike", "flywheel_mass").unwrap_or(5.0);
     let r0 = base_real(exp, "bike", "flywheel_radius").unwrap_or(0.2);
-    let mut rdr = csv::Reader::from_path(table)
-        .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
-    let rows: Vec<csv::StringRecord> = rdr.records().filter_map(|r| r.ok()).collect();
+    let rows = read_table(table)?;
     let np = spec.parameters.len();
     let cell = |r: &csv::StringRecord, k: Option<usize>, default: f64| {
         k.map_or(Some(default), |k| r.get(1 + k).and_then(|s| s.parse::<f64>().ok()))
@@ -73,7 +79,8 @@ fn draw_referred_inertia_figures(
         let file = format!("{}_vs_referred_inertia", name.replace(['/', ' ', '[', ']'], "_"));
         for ext in ["svg", "png"] {
             let p = dir.join(format!("{file}.{ext}"));
-            super::scatter_chart(&p, name, "referred flywheel inertia I_f / R^2 (kg m^2)", name, &[(name.as_str(), pts.as_slice())])?;
+            let x_label = "referred flywheel inertia I_f / R^2 (kg m^2)";
+            super::xy_chart(&p, Marks::Points, name, x_label, name, &[(name.as_str(), pts.as_slice())])?;
             out.push(p);
         }
     }
@@ -82,9 +89,7 @@ fn draw_referred_inertia_figures(
 
 /// Each metric against the first swept parameter, one line per combination of the others.
 fn draw_figures(spec: &SweepSpec, table: &Path, dir: &Path, header: &[String]) -> Result<Vec<PathBuf>> {
-    let mut rdr = csv::Reader::from_path(table)
-        .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
-    let rows: Vec<csv::StringRecord> = rdr.records().filter_map(|r| r.ok()).collect();
+    let rows = read_table(table)?;
     let np = spec.parameters.len();
     let status_col = 1 + np;
     let first_metric = np + 4;
@@ -123,11 +128,7 @@ fn draw_figures(spec: &SweepSpec, table: &Path, dir: &Path, header: &[String]) -
         for ext in ["svg", "png"] {
             let p = dir.join(format!("{file}.{ext}"));
             let single = series.len() == 1 && series[0].1.len() == 1;
-            if single {
-                super::scatter_chart(&p, name, &x_label, name, &series)?;
-            } else {
-                super::line_chart(&p, name, &x_label, name, &series)?;
-            }
+            super::xy_chart(&p, if single { Marks::Points } else { Marks::Lines }, name, &x_label, name, &series)?;
             out.push(p);
         }
     }
@@ -145,8 +146,9 @@ pub fn optimize(spec: &OptimizeSpec, run: &Run, dir: &Path) -> Result<()> {
         let mean: Vec<(f64, f64)> = h.iter().map(|r| (r.generation as f64, r.mean[j])).collect();
         let file = format!("convergence_{}", o.name.replace(['/', '*', ' '], "_"));
         for ext in ["svg", "png"] {
-            super::line_chart(
+            super::xy_chart(
                 &dir.join(format!("{file}.{ext}")),
+                Marks::Lines,
                 &format!("convergence: {}", o.name),
                 "generation",
                 &o.name,
@@ -166,8 +168,9 @@ pub fn optimize(spec: &OptimizeSpec, run: &Run, dir: &Path) -> Result<()> {
         let chosen: Vec<(f64, f64)> =
             run.choose(spec.choose_weights.as_deref()).map(|c| vec![(c.objectives[0], c.objectives[1])]).unwrap_or_default();
         for ext in ["svg", "png"] {
-            super::scatter_chart(
+            super::xy_chart(
                 &dir.join(format!("pareto.{ext}")),
+                Marks::Points,
                 "Pareto front",
                 &spec.objectives[0].name,
                 &spec.objectives[1].name,
@@ -241,16 +244,6 @@ pub fn force_drop_fit(fit: &Fit, points: &[Point], path: &Path) -> Result<()> {
     let all_y = points.iter().map(|q| q.f).chain(widths.iter().flat_map(|&w| curve(w).into_iter().map(|p| p.1)));
     let (lo, hi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     let pad = ((hi - lo) * 0.05).max(1e-3);
-    let palette = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-        RGBColor(214, 39, 40),
-        RGBColor(148, 103, 189),
-        RGBColor(140, 86, 75),
-        RGBColor(227, 119, 194),
-        RGBColor(127, 127, 127),
-    ];
     let render = || -> Result<(), String> {
         let root = SVGBackend::new(path, (1000, 620)).into_drawing_area();
         let e = |x: plotters::drawing::DrawingAreaErrorKind<std::io::Error>| x.to_string();
@@ -277,7 +270,7 @@ pub fn force_drop_fit(fit: &Fit, points: &[Point], path: &Path) -> Result<()> {
             .draw()
             .map_err(e)?;
         for (k, &w) in widths.iter().enumerate() {
-            let color = palette[k % palette.len()];
+            let color = super::PALETTE[k % super::PALETTE.len()];
             c.draw_series(points.iter().filter(|q| q.y == w).map(|q| Circle::new((q.x, q.f), 2, color.mix(0.6).filled())))
                 .map_err(e)?;
             c.draw_series(LineSeries::new(curve(w), color.stroke_width(2)))
@@ -297,9 +290,7 @@ pub fn force_drop_fit(fit: &Fit, points: &[Point], path: &Path) -> Result<()> {
 /// parameter of each zip group. Written to `<dir>/sessions.svg|png`.
 pub fn sessions(spec: &SweepSpec, table: &Path, runs: &Path, dir: &Path) -> Result<Vec<PathBuf>> {
     use super::{Chart, Panel, Series};
-    let mut rdr = csv::Reader::from_path(table)
-        .map_err(|e| Error::Data { message: format!("{}: cannot read it back: {e}", table.display()) })?;
-    let rows: Vec<csv::StringRecord> = rdr.records().filter_map(|r| r.ok()).collect();
+    let rows = read_table(table)?;
     let np = spec.parameters.len();
     // the first parameter of each group names a line
     let namers: Vec<usize> = (0..np).filter(|&k| spec.parameters[..k].iter().all(|p| p.group != spec.parameters[k].group)).collect();

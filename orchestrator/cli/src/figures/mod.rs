@@ -1,5 +1,5 @@
-//! Figures of a run, in the thesis's figure types (SPEC section 7), and chart helpers for
-//! sweeps and optimisations with the same style.
+//! Figures of a run, in the thesis's figure types (the table below names the thesis figures
+//! each follows), and chart helpers for sweeps and optimisations with the same style.
 //!
 //! **Figures of a run** ([`draw_run`], drawn by `fescycle run` after the run, and by
 //! `fescycle plot DIR` to redraw): read back from `<out>/results.csv`, one file per figure
@@ -29,8 +29,9 @@
 //! no peak is lost). A 1200 s run at 5 ms (240,000 rows) costs about 70 bytes per bucket and
 //! column, about 2 MB, whatever its length.
 //!
-//! **Helpers**: [`line_chart`] and [`scatter_chart`] (e.g. Pareto fronts) write one SVG or
-//! PNG file, chosen by the file's extension; [`Chart`] for several panels. The figures of
+//! **Helpers**: [`xy_chart`] writes one panel of lines or of markers ([`Marks`]; markers for
+//! e.g. Pareto fronts) to an SVG or PNG file, chosen by the file's extension; [`Chart`] for
+//! several panels. The figures of
 //! the experiments (sweeps, optimisations, inertia, the force-drop fit) are in
 //! [`experiments`].
 
@@ -56,7 +57,7 @@ const RPM: f64 = 30.0 / std::f64::consts::PI;
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
 /// Line colours (the matplotlib "tab10" palette, which the thesis's MATLAB figures resemble).
-const PALETTE: [RGBColor; 8] = [
+pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -280,41 +281,30 @@ impl Chart {
     }
 }
 
-fn one_panel(title: &str, x_label: &str, y_label: &str, series: &[(&str, &[(f64, f64)])], scatter: bool) -> Chart {
-    Chart {
+/// How a one-panel chart draws its series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marks {
+    /// Lines through the points.
+    Lines,
+    /// Markers only, e.g. a Pareto front: each series in its own colour (the first front
+    /// first, then the dominated points, say).
+    Points,
+}
+
+/// A chart of one or more series in one panel, written as SVG or PNG by `path`'s extension.
+/// Labels should carry units, e.g. `"gear ratio R (-)"`, `"cadence RMSE (rpm)"`.
+pub fn xy_chart(path: &Path, marks: Marks, title: &str, x_label: &str, y_label: &str, series: &[(&str, &[(f64, f64)])]) -> Result<()> {
+    let chart = Chart {
         title: title.to_string(),
         x_label: x_label.to_string(),
         panels: vec![Panel {
             y_label: y_label.to_string(),
             series: series.iter().map(|(l, p)| Series::new(*l, p.to_vec())).collect(),
-            scatter,
+            scatter: marks == Marks::Points,
             ..Panel::default()
         }],
-    }
-}
-
-/// A line chart of one or more series, written as SVG or PNG by `path`'s extension. Labels
-/// should carry units, e.g. `"gear ratio R (-)"`, `"cadence RMSE (rpm)"`.
-pub fn line_chart(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[(&str, &[(f64, f64)])],
-) -> Result<()> {
-    one_panel(title, x_label, y_label, series, false).write(path)
-}
-
-/// A scatter chart (markers only), e.g. a Pareto front: each series in its own colour (the
-/// first front first, then the dominated points, say).
-pub fn scatter_chart(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[(&str, &[(f64, f64)])],
-) -> Result<()> {
-    one_panel(title, x_label, y_label, series, true).write(path)
+    };
+    chart.write(path)
 }
 
 // ---------------------------------------------------------------------------------------
