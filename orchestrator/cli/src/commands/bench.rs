@@ -1,8 +1,11 @@
-//! `fescycle bench`: FMU path vs monolithic path timing, FMPy comparison, peak memory
-//! ([`fescycle_experiments::bench`]).
+//! `fescycle bench`: FMU path vs monolithic path timing, FMPy comparison, peak memory. The
+//! in-process measurements are [`fescycle_experiments::bench`]; FMPy's run, the child run's
+//! peak memory and the table are [`crate::bench`].
 
-use fescycle::Result;
+use crate::bench::{fmpy, peak_memory, table};
+use fescycle::{Error, Result};
 use fescycle_experiments::bench::{self, Options};
+use serde_json::Value;
 use std::path::PathBuf;
 
 /// Command-line arguments of `fescycle bench`.
@@ -37,28 +40,30 @@ pub struct Args {
     pub no_fmpy: bool,
 }
 
-
-impl From<Args> for Options {
-    fn from(a: Args) -> Options {
-        Options {
-            scenario: a.scenario,
-            seconds: a.seconds,
-            repeat: a.repeat,
-            out: a.out,
-            fmu_dir: a.fmu_dir,
-            long: a.long,
-            long_seconds: a.long_seconds,
-            python: a.python,
-            no_fmpy: a.no_fmpy,
-        }
-    }
-}
-
-/// Entry point of `fescycle bench`.
+/// Entry point of `fescycle bench`: measure in this process, then FMPy and the long run,
+/// write `<out>/bench.json` and print the table and its path.
 pub fn main(args: Args) -> Result<()> {
-    let opts = Options::from(args);
-    let r = bench::bench(&opts)?;
-    print!("{}", bench::report(&r));
-    println!("{}", opts.out.join("bench.json").display());
+    let opts = Options {
+        scenario: args.scenario,
+        seconds: args.seconds,
+        repeat: args.repeat,
+        out: args.out,
+        fmu_dir: args.fmu_dir,
+    };
+    let m = bench::measure(&opts)?;
+    let mut report = m.report;
+    if let Some(bike) = &m.bike {
+        fmpy::compare(bike, args.python.as_deref(), args.no_fmpy, opts.repeat, &mut report["single_fmu"])?;
+    }
+    report["peak_memory"] = if args.long {
+        peak_memory::long_run(&opts.out, &m.scenario_file, args.long_seconds, &m.fmu_dir)?
+    } else {
+        Value::Null
+    };
+    let file = opts.out.join("bench.json");
+    let text = serde_json::to_string_pretty(&report).expect("serialisable") + "\n";
+    std::fs::write(&file, text).map_err(|e| Error::io(&file, "write the benchmark results", e))?;
+    print!("{}", table::render(&report));
+    println!("{}", file.display());
     Ok(())
 }
