@@ -20,8 +20,9 @@ streaming every evaluation to ``evaluations.csv``, a checkpoint per generation a
 run of the chosen solution.
 
 ``--write README.md`` replaces the tables between ``<!-- results:python-throughput -->`` /
-``<!-- results:python-moo -->`` and their closing markers; the tables are also written to
-``docs/results/python/``.
+``<!-- results:python-moo -->`` and their closing markers (through ``fescycle results --write
+README.md --section NAME=FILE``, so the command line must be built); the tables are also
+written to ``docs/results/python/``.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ import argparse
 import json
 import os
 import platform
+import shutil
+import subprocess
 import tempfile
 import time
 from pathlib import Path
@@ -159,14 +162,28 @@ def moo_table(res: dict) -> str:
     return "\n".join(lines)
 
 
+def _fescycle_bin(readme: Path) -> str:
+    """The ``fescycle`` command line: ``$FESCYCLE_BIN``, else the workspace's
+    ``target/release/fescycle`` beside ``readme`` (``cargo xtask package`` builds it), else
+    ``fescycle`` on the ``PATH``."""
+    exe = "fescycle.exe" if os.name == "nt" else "fescycle"
+    for c in (os.environ.get("FESCYCLE_BIN"), readme.resolve().parent / "target" / "release" / exe, shutil.which("fescycle")):
+        if c and Path(c).is_file():
+            return str(c)
+    raise SystemExit(f"cannot write {readme}: no fescycle command line (set FESCYCLE_BIN, or build it: cargo build --release -p fescycle-cli)")
+
+
 def write_section(readme: Path, name: str, table: str) -> None:
-    """Replace the text between ``<!-- results:NAME -->`` and ``<!-- /results:NAME -->``."""
-    text = readme.read_text()
-    start, end = f"<!-- results:{name} -->", f"<!-- /results:{name} -->"
-    i, j = text.find(start), text.find(end)
-    if i < 0 or j < i:
-        raise SystemExit(f"{readme}: no {start} ... {end} section to replace")
-    readme.write_text(text[: i + len(start)] + "\n" + table + "\n" + text[j:])
+    """Replace the text between ``<!-- results:NAME -->`` and ``<!-- /results:NAME -->`` in
+    ``readme`` with ``table``, by ``fescycle results --write README --section NAME=FILE``: the
+    command line holds the one implementation of the README's markers."""
+    with tempfile.TemporaryDirectory() as d:
+        f = Path(d, f"{name}.md")
+        f.write_text(table + "\n")
+        cmd = [_fescycle_bin(Path(readme)), "results", "--write", str(readme), "--section", f"{name}={f}"]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(p.stderr.strip() or f"{' '.join(cmd)} failed")
 
 
 def main(argv=None) -> int:

@@ -1,7 +1,7 @@
 //! The `fescycle` command line on top of the core (`fescycle`) and the experiments
 //! (`fescycle-experiments`): argument parsing ([`commands`]), progress bars ([`progress`]),
-//! Ctrl-C ([`signals`]), the figures ([`figures`]), and the benchmark's other processes and
-//! table ([`bench`]).
+//! Ctrl-C ([`signals`]), the figures ([`figures`]), the benchmark's other processes and table
+//! ([`bench`]) and the README's generated sections ([`readme`]).
 
 // Errors carry file, line, key and log lines; they are cold paths, so their size is fine.
 #![allow(clippy::result_large_err)]
@@ -12,4 +12,5 @@ pub mod bench;
 pub mod commands;
 pub mod figures;
 pub mod progress;
+pub mod readme;
 pub mod signals;

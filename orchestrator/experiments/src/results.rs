@@ -1,7 +1,8 @@
-//! The README's results tables, regenerated from runs: `fescycle results` (and `cargo xtask
-//! results`, which packages the FMUs first) runs every row of `orchestrator/results.toml`
-//! and writes the tables between the README's `<!-- results:NAME -->` and
-//! `<!-- /results:NAME -->` markers. No number in them is typed by hand: each "ours" cell is
+//! The README's results tables, regenerated from runs: this module runs every row of
+//! `orchestrator/results.toml` and renders the tables; `fescycle results --write README.md`
+//! (and `cargo xtask results`, which packages the FMUs first) writes them between the
+//! README's `<!-- results:NAME -->` and `<!-- /results:NAME -->` markers (crate
+//! `fescycle-cli`, module `readme`). No number in them is typed by hand: each "ours" cell is
 //! a template filled from the run's metrics.
 //!
 //! `orchestrator/results.toml` has `[[scenarios]]` rows (a shipped scenario, run whole) and
@@ -328,30 +329,12 @@ pub fn table(header: [&str; 3], rows: &[Rendered], wall: bool) -> String {
     s
 }
 
-/// `text` with the part between `<!-- results:NAME -->` and `<!-- /results:NAME -->`
-/// replaced by `content`.
-pub fn splice(text: &str, name: &str, content: &str) -> Result<String> {
-    let (open, close) = (format!("<!-- results:{name} -->"), format!("<!-- /results:{name} -->"));
-    let missing = || Error::Data { message: format!("the README has no {open} ... {close} markers") };
-    let a = text.find(&open).ok_or_else(missing)? + open.len();
-    let b = text[a..].find(&close).ok_or_else(missing)? + a;
-    Ok(format!("{}\n{}{}", &text[..a], content, &text[b..]))
-}
-
-/// The part of `text` between the markers of `name`.
-pub fn section<'a>(text: &'a str, name: &str) -> Option<&'a str> {
-    let (open, close) = (format!("<!-- results:{name} -->"), format!("<!-- /results:{name} -->"));
-    let a = text.find(&open)? + open.len();
-    let b = text[a..].find(&close)? + a;
-    Some(text[a..b].trim_start_matches('\n'))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn placeholders_and_markers() {
+    fn placeholders_and_row_selection() {
         let mut calls = Vec::new();
         let s = fill("r", "a {x:2} b {pct:y:z:0} c {n}", &mut |p: &[&str]| {
             calls.push(p.join("|"));
@@ -361,11 +344,6 @@ mod tests {
         assert_eq!(s, "a 1.23 b 1 c 1");
         assert_eq!(calls, ["x", "pct|y|z", "n"]);
         assert!(fill("r", "a {x", &mut |_: &[&str]| Ok(Value::Number(0.0))).is_err());
-        let t = "pre\n<!-- results:s -->\nold\n<!-- /results:s -->\npost";
-        let u = splice(t, "s", "new\n").unwrap();
-        assert_eq!(u, "pre\n<!-- results:s -->\nnew\n<!-- /results:s -->\npost");
-        assert_eq!(section(&u, "s"), Some("new\n"));
-        assert!(splice(t, "other", "x").is_err());
         let rows = vec![
             [("a", "1"), ("m", "5")].into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect::<BTreeMap<_, _>>(),
             [("a", "2"), ("m", "3")].into_iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),

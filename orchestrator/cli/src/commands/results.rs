@@ -1,11 +1,14 @@
 //! `fescycle results`: rerun every row of `orchestrator/results.toml` (the shipped scenarios
-//! and experiments the README compares with the thesis) and print the results tables, or
-//! write them into the README between its `<!-- results:NAME -->` markers
-//! ([`fescycle_experiments::results`]).
+//! and experiments the README compares with the thesis; [`fescycle_experiments::results`])
+//! and print the results tables, or write them into the README between its
+//! `<!-- results:NAME -->` markers ([`crate::readme`]).
 //!
 //! Sections: `scenarios` (the scenario rows, deterministic: the test suite checks them),
-//! `scenario-wall-times`, `experiments` (with the wall time of each row).
+//! `scenario-wall-times`, `experiments` (with the wall time of each row). With
+//! `--section NAME=FILE`, a table made elsewhere (the Python package's comparisons) is
+//! written between its markers instead, and nothing is run.
 
+use crate::readme;
 use fescycle::{Error, Result};
 use fescycle_experiments::experiment::Kind;
 use fescycle_experiments::results::{self, Options, Rendered, Spec};
@@ -29,6 +32,31 @@ pub struct Args {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub workers: super::experiment_args::WorkerArgs,
+    /// Write FILE's text between the `<!-- results:NAME -->` markers of the --write file
+    /// instead of rerunning the spec (repeatable). `python -m fescycle.compare` and
+    /// `python -m fescycle.learn` write their tables this way.
+    #[arg(long, value_name = "NAME=FILE", requires = "write", conflicts_with_all = ["spec", "scenarios_only", "out"], value_parser = name_and_file)]
+    pub section: Vec<(String, PathBuf)>,
+}
+
+fn name_and_file(s: &str) -> std::result::Result<(String, PathBuf), String> {
+    match s.split_once('=') {
+        Some((name, file)) if !name.is_empty() && !file.is_empty() => Ok((name.to_string(), PathBuf::from(file))),
+        _ => Err(format!("'{s}' is not NAME=FILE (e.g. python-moo=docs/results/python/moo.md)")),
+    }
+}
+
+/// `--section`: each file's text (with a final newline) between its markers in `readme`.
+fn write_given_sections(readme: &std::path::Path, given: &[(String, PathBuf)]) -> Result<()> {
+    let mut sections = Vec::new();
+    for (name, file) in given {
+        let mut text = std::fs::read_to_string(file).map_err(|e| Error::io(file, "read the section's text", e))?;
+        if !text.ends_with('\n') {
+            text.push('\n');
+        }
+        sections.push((name.as_str(), text));
+    }
+    readme::write_sections(readme, &sections)
 }
 
 /// The scenario table as the README shows it.
@@ -43,6 +71,14 @@ fn wall_times(rows: &[Rendered]) -> String {
 
 /// Entry point of `fescycle results`.
 pub fn main(args: Args) -> Result<()> {
+    if !args.section.is_empty() {
+        let Some(readme) = &args.write else {
+            return Err(Error::Tool { what: "results", message: "--section needs --write README".into() });
+        };
+        write_given_sections(readme, &args.section)?;
+        println!("{}", readme.display());
+        return Ok(());
+    }
     let spec_path = args.spec.clone().unwrap_or_else(results::spec_path);
     let spec = Spec::from_file(&spec_path)?;
     let opts = Options {
@@ -74,15 +110,12 @@ pub fn main(args: Args) -> Result<()> {
     match &args.write {
         None => {
             for (name, text) in &sections {
-                println!("<!-- results:{name} -->\n{text}<!-- /results:{name} -->\n");
+                let (open, close) = readme::markers(name);
+                println!("{open}\n{text}{close}\n");
             }
         }
         Some(readme) => {
-            let mut text = std::fs::read_to_string(readme).map_err(|e| Error::io(readme, "read", e))?;
-            for (name, content) in &sections {
-                text = results::splice(&text, name, content).map_err(|e| Error::Data { message: format!("{}: {e}", readme.display()) })?;
-            }
-            std::fs::write(readme, text).map_err(|e| Error::io(readme, "write", e))?;
+            readme::write_sections(readme, &sections)?;
             if !args.scenarios_only {
                 let docs = readme.parent().unwrap_or(std::path::Path::new(".")).join("docs").join("results");
                 for r in &spec.experiments {
