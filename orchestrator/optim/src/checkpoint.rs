@@ -4,12 +4,15 @@
 //! f64, including the +inf of failed evaluations; JSON would not round-trip those).
 //!
 //! Resuming: `Run::resume(Checkpoint::load(path)?)` continues exactly like the uninterrupted run.
+//! [`Run::checkpoint`] and [`Run::resume`] are defined here, beside the format they write and
+//! check, so the driver ([`crate::run`]) does not depend on this module.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::run::{OptimError, Run};
+use crate::error::OptimError;
+use crate::run::Run;
 
 /// Current checkpoint format.
 pub const FORMAT: u32 = 1;
@@ -34,7 +37,7 @@ impl Checkpoint {
         self.run.generation()
     }
 
-    pub(crate) fn check_format(&self) -> Result<(), OptimError> {
+    fn check_format(&self) -> Result<(), OptimError> {
         if self.format != FORMAT {
             return Err(OptimError::Checkpoint(format!("format {} is not the supported format {FORMAT}", self.format)));
         }
@@ -66,5 +69,20 @@ impl Checkpoint {
         let path = path.as_ref();
         let bytes = std::fs::read(path).map_err(|e| OptimError::Checkpoint(format!("cannot read {}: {e}", path.display())))?;
         Self::from_bytes(&bytes)
+    }
+}
+
+impl Run {
+    /// Restore a run from a checkpoint; continuing it gives the same results as the original run.
+    pub fn resume(checkpoint: Checkpoint) -> Result<Run, OptimError> {
+        checkpoint.check_format()?;
+        let run = checkpoint.run;
+        run.config().validate().map_err(OptimError::InvalidConfig)?;
+        Ok(run)
+    }
+
+    /// The complete state after the last completed generation.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint::new(self.clone())
     }
 }

@@ -12,7 +12,8 @@
 //! | [`nsga2`] | NSGA-II (Deb 2002), real-coded, SBX + polynomial mutation | - (modern reference) |
 //! | [`pareto`] | dominance, non-dominated sort, hypervolume, choice rule | 6.3, Fig. 6.12 |
 //! | [`run`] | config, resumable run, reports, results, [`optimise`] | Figs. 6.1, 6.11 |
-//! | [`checkpoint`] | serialisable snapshot of a run | - |
+//! | [`checkpoint`] | serialisable snapshot of a run, [`Run::checkpoint`] / [`Run::resume`] | - |
+//! | [`error`] | [`OptimError`], the one error type (driver and checkpoints) | - |
 //! | [`test_functions`] | sphere, Rastrigin, ZDT1 | - |
 //!
 //! Minimisation throughout. The thesis's objectives are already minimisations (eq. 6.1 cadence
@@ -28,6 +29,7 @@
 //! ```
 
 pub mod checkpoint;
+pub mod error;
 pub mod fitness;
 pub mod ga;
 pub mod gray;
@@ -39,8 +41,9 @@ pub mod run;
 pub mod test_functions;
 
 pub use checkpoint::Checkpoint;
+pub use error::OptimError;
 pub use fitness::FitnessAssignment;
 pub use ga::GaConfig;
 pub use nsga2::Nsga2Config;
 pub use operators::Selection;
-pub use run::{optimise, Algorithm, Config, Control, Evaluated, GenerationReport, Individual, OptimError, Run, RunResult, Variable};
+pub use run::{optimise, Algorithm, Config, Control, Evaluated, GenerationReport, Individual, Run, RunResult, Variable};

@@ -15,13 +15,15 @@
 //! Determinism: the run holds a `ChaCha8Rng` seeded from the user's seed; given the same
 //! objective values the same seed gives bit-identical runs, and a run restored from the checkpoint
 //! taken after generation k continues exactly as the uninterrupted run (the checkpoint *is* the
-//! complete run state, RNG included; a step that fails leaves the state untouched).
+//! complete run state, RNG included; a step that fails leaves the state untouched). Taking and
+//! restoring checkpoints ([`Run::checkpoint`], [`Run::resume`]) lives in [`crate::checkpoint`],
+//! the errors in [`crate::error`]; this module uses neither the checkpoint format nor its module.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::checkpoint::Checkpoint;
+use crate::error::OptimError;
 use crate::fitness::assign_fitness;
 use crate::ga::{self, BinaryPopulation, GaConfig};
 use crate::moga::moga_fitness;
@@ -197,34 +199,6 @@ pub enum Control {
     Stop,
 }
 
-/// Errors of the driver.
-#[derive(Clone, Debug, PartialEq)]
-pub enum OptimError {
-    /// The configuration failed [`Config::validate`].
-    InvalidConfig(String),
-    /// `step` was called on a run that has done all its generations.
-    Finished,
-    /// The batch callback returned the wrong number of results (the step was not applied).
-    BatchLength { expected: usize, got: usize },
-    /// A checkpoint could not be written, read or decoded.
-    Checkpoint(String),
-}
-
-impl std::fmt::Display for OptimError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            OptimError::InvalidConfig(m) => write!(f, "invalid optimisation config: {m}"),
-            OptimError::Finished => write!(f, "the run has completed all its generations"),
-            OptimError::BatchLength { expected, got } => {
-                write!(f, "the evaluation callback returned {got} results for {expected} candidates")
-            }
-            OptimError::Checkpoint(m) => write!(f, "checkpoint: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for OptimError {}
-
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 enum PopState {
     Empty,
@@ -269,19 +243,6 @@ impl Run {
             history: Vec::new(),
             best_so_far: vec![f64::INFINITY; m],
         })
-    }
-
-    /// Restore a run from a checkpoint; continuing it gives the same results as the original run.
-    pub fn resume(checkpoint: Checkpoint) -> Result<Run, OptimError> {
-        checkpoint.check_format()?;
-        let run = checkpoint.run;
-        run.config.validate().map_err(OptimError::InvalidConfig)?;
-        Ok(run)
-    }
-
-    /// The complete state after the last completed generation.
-    pub fn checkpoint(&self) -> Checkpoint {
-        Checkpoint::new(self.clone())
     }
 
     pub fn config(&self) -> &Config {
