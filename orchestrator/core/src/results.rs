@@ -183,7 +183,7 @@ pub struct Summary {
     /// FMU"), and when.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub terminated_by: Option<TerminatedBy>,
-    /// Metrics (SPEC section 7), computed from `metrics_from_time` on.
+    /// Metrics ([`crate::metrics`]), computed from `metrics_from_time` on.
     pub metrics_from_time: f64,
     pub metrics: serde_json::Map<String, serde_json::Value>,
 }

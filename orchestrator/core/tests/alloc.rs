@@ -1,10 +1,12 @@
 //! The stepping loop allocates nothing: a counting global allocator sees no allocation
 //! between the 10th sample and the end of a run through the FMUs (the FMUs' own shared
-//! libraries have their own allocator, so this counts the master alone).
+//! libraries have their own allocator, so this counts the master alone), with the CSV writer
+//! and the metrics observing every sample.
 
 #![allow(clippy::result_large_err)]
 mod common;
 use common::*;
+use fescycle::metrics::{Metrics, Roles};
 use fescycle::observe::{Column, Observer};
 use fescycle::system::{RunControl, System};
 use std::alloc::{GlobalAlloc, Layout, System as SysAlloc};
@@ -69,11 +71,18 @@ fn stepping_allocates_nothing() {
     assert!(ALLOCS.load(Ordering::SeqCst) >= 1 && *b == 7);
     let mut s = fescycle::scenario::Scenario::from_file(&example_path()).unwrap();
     s.set_stop_time(3.0).unwrap();
-    let mut sys = System::build(&s, &opts(false)).unwrap();
+    let mut sys = System::build(&s, &fescycle::BuildOptions { metrics: true, ..opts(false) }).unwrap();
     let mut csv_dir = tempfile::tempdir().unwrap();
     let mut csv = fescycle::results::CsvWriter::create(&csv_dir.path().join("r.csv"), 100).unwrap();
+    let roles = Roles::from_columns(sys.columns(), &sys.models());
+    let mut metrics = Metrics::new(roles, 1.0);
     let mut p = Probe { k: 0, last: s.steps, at_end: u64::MAX };
-    sys.run(&mut [&mut csv, &mut p], RunControl::default()).unwrap();
-    assert_eq!(p.at_end, 0, "allocations while stepping (with the CSV writer streaming)");
+    sys.run(&mut [&mut csv, &mut metrics, &mut p], RunControl::default()).unwrap();
+    assert_eq!(p.at_end, 0, "allocations while stepping (with the CSV writer streaming and the metrics summing)");
+    // The metrics did sum: every family's signals are recorded.
+    let m = metrics.results();
+    for k in ["mean_cadence_rpm", "thesis_mean_pulse_width_us", "clutch_engagement_frequency_hz", "thesis_efficiency_percent", "final"] {
+        assert!(m.contains_key(k), "no {k} in {m:?}");
+    }
     let _ = &mut csv_dir;
 }
