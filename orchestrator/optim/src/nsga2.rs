@@ -15,7 +15,7 @@
 //! Failed evaluations carry +inf objectives: every finite point dominates them, so they sink to
 //! the last fronts and leave at the next environmental selection.
 //!
-//! Why not the `moors` crate (v0.2.11, the NSGA-II/III crate SPEC 7 mentions): its fitness
+//! Why not the `moors` crate (v0.2.11, the Rust NSGA-II/III crate): its fitness
 //! callback is a `Fn(&Array2<f64>) -> Array2<f64>` (no `FnMut`, no per-individual failure), its
 //! RNG is `rand::rngs::StdRng` held inside the algorithm with no way to serialise or restore it and
 //! no per-generation state export, so checkpoint/resume with identical results is impossible
