@@ -5,7 +5,8 @@ Three FMI 2.0 Co-Simulation FMUs (``fes_muscle``, ``fes_controller``, ``fes_bike
 
 - :func:`run` runs a scenario (a shipped name such as ``"ch4.5.2"`` or a scenario file) with
   parameter overrides and returns its results as a pandas DataFrame plus the run summary;
-- :func:`batch` runs one set of parameter values per row of a table, in parallel;
+- :func:`batch` runs one set of parameter values per row of a table, in parallel (with a
+  progress bar when the session is interactive; ``progress=False`` turns it off);
 - :func:`fmu_path` gives the packaged FMUs, for FMPy or any FMI tool;
 - :mod:`fescycle.dask` evaluates sweeps on a dask.distributed cluster, and
   :mod:`fescycle.pymoo` is a vectorised pymoo problem over an optimisation experiment.
@@ -32,20 +33,32 @@ for _env, _sub in (("FES_FMU_DIR", "fmu"), ("FES_SCENARIO_DIR", "scenarios"), ("
         os.environ[_env] = str(_DATA / _sub)
 
 from ._native import FescycleError, Problem, SweepPlan, hypervolume  # noqa: E402
-from ._api import Run, batch, experiments, fmu_path, run, scenarios, validate  # noqa: E402
+from ._api import Run, Summary, batch, experiments, fmu_path, run, scenarios, validate  # noqa: E402
 
-try:
-    from importlib.metadata import version as _version
 
-    __version__ = _version("fescycle")
-except Exception:  # running from a source tree without metadata
-    __version__ = "0.0.0"
+def _package_version() -> str:
+    """The installed distribution's version (maturin writes the crate's Cargo version into
+    the wheel's metadata), else, without metadata (a source tree on the path), the Cargo
+    version the native module was compiled with: one number either way."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("fescycle")
+    except PackageNotFoundError:
+        from ._native import __version__ as native
+
+        return native
+
+
+__version__: str = _package_version()
 
 __all__ = [
     "FescycleError",
     "Problem",
     "Run",
+    "Summary",
     "SweepPlan",
+    "__version__",
     "batch",
     "experiments",
     "fmu_path",

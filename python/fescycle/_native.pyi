@@ -1,10 +1,38 @@
-"""Typed signatures of the native module (PyO3, python/src/lib.rs)."""
+"""Typed signatures of the native module (PyO3, python/src/lib.rs and env.rs).
+
+PyO3 classes are built by ``__new__`` and cannot be subclassed: hence ``__new__`` and ``@final``
+below (``python/tests/test_typing.py`` runs mypy's stubtest on this file).
+"""
 
 from os import PathLike
-from typing import Mapping, Optional, Sequence, Union
+from typing import Callable, Mapping, Optional, Sequence, Union, final
+
+from typing_extensions import Self
+
+__all__ = [
+    "FescycleError",
+    "__version__",
+    "run",
+    "validate",
+    "batch",
+    "optimize_local",
+    "sweep_local",
+    "hypervolume",
+    "non_dominated",
+    "shipped",
+    "scenario_values",
+    "SweepPlan",
+    "Problem",
+    "VecEnv",
+]
 
 _Path = Union[str, PathLike[str]]
 _Value = Union[float, int, bool, str]
+#: ``progress(done, total)``: called every 50 ms and once at the end of a long call.
+_Progress = Optional[Callable[[int, int], object]]
+
+#: The crate's (Cargo) version, the one in the wheel's metadata.
+__version__: str
 
 class FescycleError(Exception):
     """A bad scenario, experiment or parameter set, a missing FMU, a failed FMU call; the
@@ -23,9 +51,14 @@ def validate(
     scenario: str, overrides: dict[str, _Value], stop_time: Optional[float] = None, fmu_dir: Optional[_Path] = None
 ) -> None: ...
 def batch(
-    scenario: str, params: _Path, out: _Path, jobs: Optional[int] = None, fmu_dir: Optional[_Path] = None
+    scenario: str,
+    params: _Path,
+    out: _Path,
+    jobs: Optional[int] = None,
+    fmu_dir: Optional[_Path] = None,
+    progress: _Progress = None,
 ) -> tuple[int, int, int, int, float]:
-    """(total, skipped, ran, failed, wall_time_s)."""
+    """(total, skipped, ran, failed, wall_time_s); ``progress`` counts the sets to run."""
 
 def optimize_local(
     experiment: str,
@@ -46,8 +79,12 @@ def non_dominated(points: Sequence[Sequence[float]]) -> list[int]: ...
 def shipped() -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
     """(scenarios, experiments), each a list of (name, file)."""
 
+def scenario_values(scenario: str, names: Sequence[str], fmu_dir: Optional[_Path] = None) -> tuple[float, list[float]]:
+    """(the communication step, the value each Real variable of ``names`` starts with)."""
+
+@final
 class SweepPlan:
-    def __init__(self, experiment: str, fmu_dir: Optional[_Path] = None, check: bool = True) -> None: ...
+    def __new__(cls, experiment: str, fmu_dir: Optional[_Path] = None, check: bool = True) -> Self: ...
     @property
     def header(self) -> list[str]: ...
     @property
@@ -59,10 +96,11 @@ class SweepPlan:
     def __len__(self) -> int: ...
     def evaluate(self, indices: Sequence[int]) -> list[list[str]]: ...
 
+@final
 class Problem:
-    def __init__(
-        self, experiment: str, fmu_dir: Optional[_Path] = None, stop_time: Optional[float] = None, check: bool = True
-    ) -> None: ...
+    def __new__(
+        cls, experiment: str, fmu_dir: Optional[_Path] = None, stop_time: Optional[float] = None, check: bool = True
+    ) -> Self: ...
     @property
     def variables(self) -> list[tuple[str, float, float]]: ...
     @property
@@ -74,16 +112,17 @@ class Problem:
     @property
     def budget(self) -> tuple[int, int, int]: ...
     def evaluate(
-        self, xs: Sequence[Sequence[float]]
+        self, xs: Sequence[Sequence[float]], progress: _Progress = None
     ) -> list[tuple[Optional[list[float]], list[float], Optional[str]]]: ...
 
+@final
 class VecEnv:
     """N systems of one scenario stepped together (``fescycle.gym``): ``actions`` are inputs
     the program drives (their connections cut), ``observations`` recorded variables read after
     every ``steps_per_action`` communication steps; every call runs all N in parallel."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         scenario: str,
         n: int,
         actions: Sequence[str],
@@ -92,7 +131,7 @@ class VecEnv:
         stop_time: Optional[float] = None,
         jobs: Optional[int] = None,
         fmu_dir: Optional[_Path] = None,
-    ) -> None: ...
+    ) -> Self: ...
     def __len__(self) -> int: ...
     @property
     def actions(self) -> list[str]: ...

@@ -16,6 +16,7 @@
 mod env;
 
 use fescycle::paths;
+use fescycle::progress::Progress;
 use fescycle::run::{run_system, RunOptions};
 use fescycle::scenario::{ParamValue, Scenario};
 use fescycle::system::{BuildOptions, System};
@@ -28,7 +29,7 @@ use pyo3::exceptions::{PyException, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Duration;
 
@@ -49,10 +50,29 @@ fn err(e: impl std::fmt::Display) -> PyErr {
 /// signal's exception is raised. On any other thread (a Dask worker's task thread), where
 /// Python delivers no signals, it runs right here.
 fn interruptible<T: Send>(py: Python<'_>, work: impl FnOnce(&AtomicBool) -> T + Send) -> PyResult<T> {
+    watched(py, None, work)
+}
+
+/// [`interruptible`], and with `progress` (a counter and a Python callable) the callable is
+/// called as `progress(done, total)` with the counter's values every 50 ms and once at the
+/// end, on the calling thread (any thread: the work then runs on a thread of its own). An
+/// exception from the callable stops the work and is raised.
+fn watched<T: Send>(
+    py: Python<'_>,
+    progress: Option<(&Counter, &Bound<'_, PyAny>)>,
+    work: impl FnOnce(&AtomicBool) -> T + Send,
+) -> PyResult<T> {
     let stop = AtomicBool::new(false);
-    if !on_main_thread(py) {
+    let main = on_main_thread(py);
+    if !main && progress.is_none() {
         return Ok(py.detach(|| work(&stop)));
     }
+    let report = || -> PyResult<()> {
+        match progress {
+            Some((c, f)) => f.call1((c.done.load(Ordering::Relaxed), c.total.load(Ordering::Relaxed))).map(|_| ()),
+            None => Ok(()),
+        }
+    };
     std::thread::scope(|s| {
         let (tx, rx) = std::sync::mpsc::channel::<()>();
         let rx = Mutex::new(rx); // waited on with the GIL released, which needs Sync
@@ -69,15 +89,45 @@ fn interruptible<T: Send>(py: Python<'_>, work: impl FnOnce(&AtomicBool) -> T + 
                 !matches!(rx.recv_timeout(Duration::from_millis(50)), Err(std::sync::mpsc::RecvTimeoutError::Timeout))
             });
             if done {
-                return handle.join().map_err(|_| err("the native fescycle call panicked"));
+                let r = handle.join().map_err(|_| err("the native fescycle call panicked"))?;
+                report()?;
+                return Ok(r);
             }
-            if let Err(e) = py.check_signals() {
+            if let Err(e) = (if main { py.check_signals() } else { Ok(()) }).and_then(|_| report()) {
                 stop.store(true, Ordering::Relaxed);
                 let _ = py.detach(|| handle.join());
                 return Err(e);
             }
         }
     })
+}
+
+/// Progress of native work as two counters, read by [`watched`] for a Python callback.
+#[derive(Default)]
+struct Counter {
+    total: AtomicU64,
+    done: AtomicU64,
+}
+
+impl Counter {
+    fn add(&self, n: u64) {
+        self.done.fetch_add(n, Ordering::Relaxed);
+    }
+}
+
+impl Progress for Counter {
+    fn start(&self, total: u64, done: u64) {
+        self.total.store(total, Ordering::Relaxed);
+        self.done.store(done, Ordering::Relaxed);
+    }
+    fn set(&self, done: u64, _status: &dyn std::fmt::Display) {
+        self.done.store(done, Ordering::Relaxed);
+    }
+}
+
+/// The counter and callable of an optional `progress` argument (None when not given).
+fn progress_of<'a, 'py>(counter: &'a Counter, callback: &'a Option<Bound<'py, PyAny>>) -> Option<(&'a Counter, &'a Bound<'py, PyAny>)> {
+    callback.as_ref().filter(|f| !f.is_none()).map(|f| (counter, f))
 }
 
 /// Whether Python runs this call on its main thread (the only one signals reach).
@@ -190,9 +240,10 @@ fn validate(py: Python<'_>, scenario: &str, overrides: &Bound<'_, PyDict>, stop_
 }
 
 /// `fescycle batch`: one run per row of the sets file, in parallel, streamed to `out` and
-/// resumable. Returns (total, skipped, ran, failed, wall_time_s).
+/// resumable. Returns (total, skipped, ran, failed, wall_time_s). `progress(done, total)`,
+/// if given, is called with the sets finished and to run (those not in `out` yet).
 #[pyfunction(name = "batch")]
-#[pyo3(signature = (scenario, params, out, jobs=None, fmu_dir=None))]
+#[pyo3(signature = (scenario, params, out, jobs=None, fmu_dir=None, progress=None))]
 fn run_batch(
     py: Python<'_>,
     scenario: &str,
@@ -200,10 +251,12 @@ fn run_batch(
     out: PathBuf,
     jobs: Option<usize>,
     fmu_dir: Option<PathBuf>,
+    progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<(usize, usize, usize, usize, f64)> {
     let s = load_scenario(scenario).map_err(err)?;
     let opts = BatchOptions { params, out, jobs, build: build_options(fmu_dir) };
-    let r = interruptible(py, |stop| batch::run_batch(&s, &opts, Some(stop), &()))?.map_err(err)?;
+    let counter = Counter::default();
+    let r = watched(py, progress_of(&counter, &progress), |stop| batch::run_batch(&s, &opts, Some(stop), &counter))?.map_err(err)?;
     if r.interrupted {
         return Err(err("the batch was interrupted; rerun it to resume"));
     }
@@ -273,6 +326,42 @@ fn non_dominated(points: Vec<Vec<f64>>) -> Vec<usize> {
 #[pyfunction]
 fn shipped() -> (Vec<(String, PathBuf)>, Vec<(String, PathBuf)>) {
     (paths::list_scenarios(), experiment::shipped().list())
+}
+
+/// The scenario's communication step (s) and the value each Real variable `names`
+/// (`instance.variable`) starts with in it, in the variable's unit: the scenario's setting if
+/// it sets one, else the FMU's declared start value (the system is built to resolve both).
+#[pyfunction]
+#[pyo3(signature = (scenario, names, fmu_dir=None))]
+fn scenario_values(py: Python<'_>, scenario: &str, names: Vec<String>, fmu_dir: Option<PathBuf>) -> PyResult<(f64, Vec<f64>)> {
+    let s = load_scenario(scenario).map_err(err)?;
+    let build = build_options(fmu_dir);
+    let system = py.detach(|| System::build(&s, &build)).map_err(err)?;
+    let set = system.resolved_parameters();
+    let instances: Vec<(&str, &fescycle::fmi2_import::ModelInfo)> = system.instances().collect();
+    let value = |name: &str| -> PyResult<f64> {
+        let (inst, var) = name.split_once('.').ok_or_else(|| err(format!("\"{name}\" is not instance.variable")))?;
+        let Some(k) = instances.iter().position(|(n, _)| *n == inst) else {
+            let known: Vec<&str> = instances.iter().map(|(n, _)| *n).collect();
+            return Err(err(format!("\"{name}\": no instance '{inst}' in {scenario} (its instances: {})", known.join(", "))));
+        };
+        if let Some((_, _, v)) = set.iter().find(|(i, v, _)| *i == k && v.name == var) {
+            return match v {
+                fescycle::ResolvedValue::Real(x) => Ok(*x),
+                _ => Err(err(format!("{name} is not a Real variable"))),
+            };
+        }
+        let info = instances[k].1.variables.iter().find(|v| v.name == var).ok_or_else(|| err(format!("{name}: no variable '{var}' in instance '{inst}'")))?;
+        if info.ty != fescycle::fmi2_import::VarType::Real {
+            return Err(err(format!("{name} is not a Real variable")));
+        }
+        info.start
+            .as_deref()
+            .and_then(|t| t.trim().parse::<f64>().ok())
+            .ok_or_else(|| err(format!("{name} declares no start value")))
+    };
+    let values = names.iter().map(|n| value(n)).collect::<PyResult<Vec<f64>>>()?;
+    Ok((s.step, values))
 }
 
 /// One sweep experiment, its points evaluated on request: what a Dask task does with a chunk
@@ -445,13 +534,23 @@ impl Problem {
     /// or None). The objectives are those `fescycle optimize` gives, except that a violated
     /// constraint does not void them here (the constraint values say it, so a caller such as
     /// pymoo can treat feasibility its own way); a failed run gives None and its message.
-    fn evaluate(&self, py: Python<'_>, xs: Vec<Vec<f64>>) -> PyResult<Vec<(Option<Vec<f64>>, Vec<f64>, Option<String>)>> {
+    /// `progress(done, total)`, if given, is called with the candidates evaluated so far.
+    #[pyo3(signature = (xs, progress=None))]
+    #[allow(clippy::type_complexity)]
+    fn evaluate(
+        &self,
+        py: Python<'_>,
+        xs: Vec<Vec<f64>>,
+        progress: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<Vec<(Option<Vec<f64>>, Vec<f64>, Option<String>)>> {
         let n = self.spec.variables.len();
         if let Some(x) = xs.iter().find(|x| x.len() != n) {
             return Err(err(format!("a candidate has {} values, the problem has {n} variables", x.len())));
         }
         let unconstrained = OptimizeSpec { constraints: Vec::new(), ..self.spec.clone() };
-        let r = interruptible(py, |stop| {
+        let counter = Counter::default();
+        counter.start(xs.len() as u64, 0);
+        let r = watched(py, progress_of(&counter, &progress), |stop| {
             let mut worker = self.worker.lock().unwrap_or_else(|p| p.into_inner());
             let ev = Evaluator { experiment: &self.experiment, build: self.build.clone(), keep_runs: None, stop: Some(stop) };
             let mut out = Vec::with_capacity(xs.len());
@@ -466,6 +565,7 @@ impl Problem {
                     Ok(f) => out.push((Some(f), cons, None)),
                     Err(e) => out.push((None, cons, Some(e))),
                 }
+                counter.add(1);
             }
             Some(out)
         })?;
@@ -477,6 +577,8 @@ impl Problem {
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FescycleError", m.py().get_type::<FescycleError>())?;
+    // The Cargo version, which maturin also writes into the wheel's metadata.
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(run_batch, m)?)?;
@@ -485,6 +587,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hypervolume, m)?)?;
     m.add_function(wrap_pyfunction!(non_dominated, m)?)?;
     m.add_function(wrap_pyfunction!(shipped, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_values, m)?)?;
     m.add_class::<SweepPlan>()?;
     m.add_class::<Problem>()?;
     m.add_class::<env::VecEnv>()?;
