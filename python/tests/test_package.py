@@ -163,3 +163,52 @@ def test_ctrl_c_stops_a_run_and_keeps_its_rows(tmp_path):
     assert summary["status"] == "interrupted"
     rows = pd.read_csv(out / "results.csv")
     assert len(rows) == summary["rows"] and 0 < rows["time"].iloc[-1] < 5000.0
+
+
+def test_a_bad_key_in_a_list_of_sets_names_the_key_and_the_set(tmp_path):
+    out = tmp_path / "out.csv"
+    # an unknown instance in the first set, an unknown variable only a later set has: both
+    # refused before any run, naming the key and the set, never the internal sets file
+    for sets, where, key in [
+        ([{"bikes.gear_ratio": 1.0}], "set 1", '"bikes.gear_ratio"'),
+        ([{"bike.gear_ratio": 1.0}, {"id": "b", "bike.gear_ration": 2.0}], "set 2 (id b)", "bike.gear_ration"),
+        ([{"bike.gear_ratio": 1.0}, {"controller.cadence_reference": "30 kg"}], "set 2", "controller.cadence_reference"),
+    ]:
+        with pytest.raises(FescycleError) as e:
+            fescycle.batch("ch4.5.2", sets, out)
+        msg = str(e.value)
+        assert msg.startswith(f"batch, {where}: ") and key in msg and "fescycle-batch-" not in msg, msg
+        assert not out.exists(), "nothing ran"
+    with pytest.raises(TypeError, match="batch, set 1: key 3"):
+        fescycle.batch("ch4.5.2", [{3: 1.0}])
+
+
+def test_a_failed_set_of_a_list_names_its_position_in_the_table_and_the_file(tmp_path):
+    out = tmp_path / "out.csv"
+    sets = [{"id": "a", "bike.gear_ratio": 0.9}, {"id": "b", "bike.gear_ratio": 1.1}, {"id": "bad", "bike.gear_ratio": -5}]
+    t = fescycle.batch("ch4.5.2", sets, out, jobs=2)
+    status = t.set_index("id")["status"]
+    assert status["a"] == "ok" and status["bad"].startswith("set 3 (id bad): "), status["bad"]
+    assert "-5 is outside the declared range" in status["bad"]
+    text = out.read_text()
+    assert "fescycle-batch-" not in text and "set 3 (id bad): " in text
+    # the rewritten file still resumes: nothing runs again, the same table
+    assert fescycle.batch("ch4.5.2", sets, out).equals(t)
+
+
+def test_batch_takes_python_bools_and_ints_as_they_are():
+    t = fescycle.batch("ch4.5.2", [{"bike.flywheel_enabled": False}, {"bike.flywheel_enabled": True, "bike.clutch_model": 0}], jobs=1)
+    assert list(t["status"]) == ["ok", "ok"]
+    assert t["clutch_engagement_frequency_hz"].iloc[0] != t["clutch_engagement_frequency_hz"].iloc[1]
+
+
+def test_batch_progress_reports_and_turns_off(capsys):
+    sets = [{"bike.gear_ratio": g} for g in (0.7, 0.8, 0.9)]
+    fescycle.batch("ch4.5.2", sets, jobs=2, progress=True)
+    err = capsys.readouterr().err
+    assert "batch ch4.5.2" in err and "3/3" in err, err
+    fescycle.batch("ch4.5.2", sets, jobs=2, progress=False)
+    fescycle.batch("ch4.5.2", sets, jobs=2)  # not interactive (pytest captures stderr): no bar
+    assert capsys.readouterr().err == ""
+    with pytest.raises(TypeError, match="progress = 'yes': give True, False or None"):
+        fescycle.batch("ch4.5.2", sets, progress="yes")
