@@ -33,6 +33,7 @@ import platform
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from . import _native
 from . import dask as fdask
@@ -56,7 +57,7 @@ def throughput(experiment: str = "scale-out", jobs: int = 2, repeat: int = 3) ->
 
     plan = _native.SweepPlan(experiment, check=False)
     points = len(plan)
-    rows = []
+    rows: list[dict[str, Any]] = []
     walls, failed = [], 0
     for k in range(repeat):
         with tempfile.TemporaryDirectory() as d:
@@ -69,7 +70,7 @@ def throughput(experiment: str = "scale-out", jobs: int = 2, repeat: int = 3) ->
             cluster, client = _cluster(n)
             try:
                 t0 = time.perf_counter()
-                table = fdask.sweep(experiment, client)
+                table = fdask.sweep(experiment, client, progress=False)
                 walls.append(time.perf_counter() - t0)
             finally:
                 client.close()
@@ -118,7 +119,7 @@ def moo(generations: int | None = None, workers: int = 2) -> dict:
             rows.append({"optimiser": label, "evaluations": evals, "failed": res["failed_evaluations"], "front": len(front), "hv": hv, "wall_s": wall})
     cluster, client = _cluster(workers)
     try:
-        problem = FescycleProblem("ch6.3-nsga2", client)
+        problem = FescycleProblem("ch6.3-nsga2", client, progress=False)
         t0 = time.perf_counter()
         minimize(problem, NSGA2(pop_size=pop, n_offsprings=pop), ("n_gen", gens), seed=seed, verbose=False)
         wall = time.perf_counter() - t0

@@ -26,6 +26,11 @@ rerun with the same ``out`` evaluates only the points not in the table yet.
 
 A point that fails (an FMU error at an unreachable crank position, say) is a row with status
 ``failed`` and its message, never a failed task: the failure is deterministic.
+
+**Clients.** Every function takes a ``distributed.Client``, a scheduler's address (a client
+connected for the call and closed after it) or None (the default client): :func:`connected`
+turns each into a client and names a bad or silent address in one :class:`FescycleError`.
+Long calls show a progress bar when the session is interactive (``progress=False``: none).
 """
 
 from __future__ import annotations
@@ -33,13 +38,15 @@ from __future__ import annotations
 import csv
 import math
 import os
+from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Iterator, Optional, Sequence, Union
 
-if TYPE_CHECKING:  # imported where a table is made: the worker tasks never need pandas
+if TYPE_CHECKING:  # imported where needed: the worker tasks never need pandas or a client
     import pandas as pd
+    from distributed import Client
 
-from . import _native
+from . import _native, _progress
 from ._native import FescycleError
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -70,37 +77,60 @@ def _sweep_chunk(indices: Sequence[int], experiment: str, fmu_dir: Optional[str]
     return plan.evaluate(list(indices))
 
 
-def _problem_chunk(xs: list, experiment: str, fmu_dir: Optional[str], stop_time: Optional[float]) -> list:
-    """A Dask task: (objectives, constraint metrics, error) of these candidates."""
+def _problem_chunk(chunk: tuple, experiment: str, fmu_dir: Optional[str], stop_time: Optional[float]) -> tuple:
+    """A Dask task: the chunk's start and the (objectives, constraint metrics, error) of its
+    candidates (``chunk``: start, candidates)."""
+    start, xs = chunk
     problem = _cached("problem", (experiment, fmu_dir, stop_time), lambda: _native.Problem(experiment, fmu_dir, stop_time, check=False))
-    return problem.evaluate(xs)
+    return start, problem.evaluate(xs)
 
 
-def client_for(scheduler: Any = None, timeout: float = 10.0):
-    """A ``distributed.Client``: ``scheduler`` itself if it is one, a new client connected to
-    the address ``scheduler`` (``"tcp://10.0.0.5:8786"``), or the current default client.
-    An address that does not answer within ``timeout`` seconds raises :class:`FescycleError`
-    naming it."""
+@contextmanager
+def connected(scheduler: Any = None, timeout: float = 10.0) -> Iterator[Client]:
+    """The ``distributed.Client`` to run on, as a context manager: ``scheduler`` itself if it
+    is one, a new client connected to the address ``scheduler`` (``"tcp://10.0.0.5:8786"``;
+    closed again on leaving the block), or the current default client (None). A malformed
+    address, or one that does not answer within ``timeout`` seconds, raises
+    :class:`FescycleError` naming it; so does no client at all. ``sweep``,
+    ``evaluate_population`` and ``FescycleProblem`` all take their client through here::
+
+        with fescycle.dask.connected("tcp://10.0.0.5:8786") as client:
+            client.register_plugin(...)
+    """
     try:
         from distributed import Client, get_client
     except ImportError:
-        raise FescycleError("the Dask driver needs dask.distributed: pip install 'fescycle[dask]'") from None
+        raise FescycleError("the Dask driver needs dask.distributed: pip install 'fescycle[dask]' (or the wheel with [dask])") from None
     if isinstance(scheduler, Client):
-        return scheduler
+        yield scheduler
+        return
     if scheduler is None:
         try:
-            return get_client()
+            client = get_client()
         except ValueError:
             raise FescycleError(
                 "no Dask client: pass scheduler='tcp://host:8786' (a running scheduler), a distributed.Client, "
                 "or create one first, e.g. Client(LocalCluster(n_workers=2, threads_per_worker=1))"
             ) from None
+        yield client
+        return
     if not isinstance(scheduler, str):
         raise FescycleError(f"scheduler must be an address such as 'tcp://host:8786' or a distributed.Client, not {type(scheduler).__name__}")
+    from distributed.comm.addressing import get_address_host_port, parse_address
+
+    try:  # before a Client is made: one that fails to start complains again when collected
+        if parse_address(scheduler)[0] != "inproc":
+            get_address_host_port(scheduler)
+    except ValueError as e:
+        raise FescycleError(f"scheduler address {scheduler!r} is not an address such as 'tcp://10.0.0.5:8786': {e}") from None
     try:
-        return Client(scheduler, timeout=timeout)
+        client = Client(scheduler, timeout=timeout, set_as_default=False)
     except (OSError, TimeoutError) as e:
         raise FescycleError(f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s: {e}") from None
+    try:
+        yield client
+    finally:
+        client.close()
 
 
 def _workers(client) -> int:
@@ -150,9 +180,12 @@ def sweep(
     retries: int = 2,
     fmu_dir: Optional[PathLike] = None,
     timeout: float = 10.0,
+    progress: Optional[bool] = None,
 ) -> pd.DataFrame:
     """Run a sweep experiment on a Dask cluster; returns its table sorted by point.
 
+    ``scheduler`` is a ``distributed.Client``, a scheduler's address (a client is connected
+    for the sweep and closed after it) or None (the default client); see :func:`connected`.
     The table has exactly the columns and cells of ``fescycle sweep``'s ``sweep.csv``
     (``point``, the swept parameters, ``status``, ``error``, ``wall_time_s``, every metric);
     with ``out`` (a CSV file) the rows are streamed there as chunks finish and a rerun
@@ -160,11 +193,13 @@ def sweep(
     sent. ``chunk_size`` defaults to a sixteenth of an even share per worker (sixteen chunks
     per worker: points differ in cost, and with few large chunks one worker is left with the
     last one while the others idle; a task costs the scheduler a few milliseconds).
+    ``progress``: a bar of the points (default: when the session is interactive).
     """
     fmu = None if fmu_dir is None else os.fspath(fmu_dir)
     exp_arg = _experiment_arg(experiment)
     plan = _native.SweepPlan(exp_arg, fmu)  # parse and check before anything is sent
-    client = client_for(scheduler, timeout)
+    if chunk_size is not None and chunk_size < 1:
+        raise FescycleError(f"chunk_size = {chunk_size} must be at least 1")
     header = plan.header
     cells = plan.cells
     nparams = len(cells[0]) if cells else 0
@@ -187,39 +222,30 @@ def sweep(
     todo = [i for i in range(len(plan)) if tuple(cells[i]) not in done]
     rows: list = []
     if todo:
-        size = chunk_size or max(1, math.ceil(len(todo) / (16 * _workers(client))))
-        if size < 1:
-            raise FescycleError(f"chunk_size = {chunk_size} must be at least 1")
-        chunks = [todo[k : k + size] for k in range(0, len(todo), size)]
-        from distributed import as_completed
-
-        futures = client.map(
-            _sweep_chunk,
-            chunks,
-            experiment=exp_arg,
-            fmu_dir=fmu,
-            retries=retries,
-            pure=False,
-            key=f"fescycle-sweep-{_task_name(exp_arg)}",
-        )
-        f = None
-        try:
-            if out_path is not None:
-                f = open(out_path, "a", newline="")
-                w = csv.writer(f, lineterminator="\n")
-                if out_path.stat().st_size == 0:
-                    w.writerow(header)
-                    f.flush()
-            for _, chunk_rows in as_completed(futures, with_results=True):
-                rows.extend(chunk_rows)
+        with connected(scheduler, timeout) as client:
+            size = chunk_size or max(1, math.ceil(len(todo) / (16 * _workers(client))))
+            chunks = [todo[k : k + size] for k in range(0, len(todo), size)]
+            bar = _progress.bar(progress, f"sweep {_progress.name(exp_arg)}", "point", total=len(plan), initial=len(plan) - len(todo))
+            f = None
+            try:
+                if out_path is not None:
+                    f = open(out_path, "a", newline="")
+                    w = csv.writer(f, lineterminator="\n")
+                    if out_path.stat().st_size == 0:
+                        w.writerow(header)
+                        f.flush()
+                for chunk_rows in _completed(client, _sweep_chunk, chunks, retries, f"fescycle-sweep-{_task_name(exp_arg)}",
+                                             experiment=exp_arg, fmu_dir=fmu):
+                    rows.extend(chunk_rows)
+                    if f is not None:
+                        w.writerows(chunk_rows)
+                        f.flush()
+                    if bar is not None:
+                        bar.update(len(chunk_rows))
+            finally:
+                _progress.close(bar)
                 if f is not None:
-                    w.writerows(chunk_rows)
-                    f.flush()
-        finally:
-            if f is not None:
-                f.close()
-            for fut in futures:
-                fut.cancel()
+                    f.close()
     import pandas as pd
 
     if out_path is not None:
@@ -229,6 +255,20 @@ def sweep(
     table["point"] = table["point"].astype(int)
     table = table.sort_values("point", kind="stable").reset_index(drop=True)
     return _typed(table)
+
+
+def _completed(client: Client, task, chunks: list, retries: int, key: str, **kwargs) -> Iterator[Any]:
+    """Each chunk's result as its task finishes (one task per chunk, retried ``retries``
+    times); the tasks not finished are cancelled if the caller stops early (an error)."""
+    from distributed import as_completed
+
+    futures = client.map(task, chunks, retries=retries, pure=False, key=key, **kwargs)
+    try:
+        for _, result in as_completed(futures, with_results=True):
+            yield result
+    finally:
+        for fut in futures:
+            fut.cancel()
 
 
 def _typed(table: pd.DataFrame) -> pd.DataFrame:
@@ -248,34 +288,44 @@ def _typed(table: pd.DataFrame) -> pd.DataFrame:
 def evaluate_population(
     experiment: PathLike,
     xs: Sequence[Sequence[float]],
-    client,
+    client: Any = None,
     *,
     chunk_size: Optional[int] = None,
     retries: int = 2,
     fmu_dir: Optional[PathLike] = None,
     stop_time: Optional[float] = None,
+    timeout: float = 10.0,
+    progress: Optional[bool] = None,
 ) -> list:
     """Evaluate a population of an optimisation experiment on the cluster, in chunks; per
     candidate, in order: (objectives or None, constraint metrics, error or None), as
-    :meth:`fescycle.Problem.evaluate` gives them."""
-    xs = [list(map(float, x)) for x in xs]
-    if not xs:
-        return []
-    size = chunk_size or max(1, math.ceil(len(xs) / _workers(client)))
-    starts = list(range(0, len(xs), size))
+    :meth:`fescycle.Problem.evaluate` gives them. ``client`` as for :func:`sweep` (a Client,
+    an address, or None: the default client); ``progress``: a bar of the candidates."""
     exp_arg = _experiment_arg(experiment)
     fmu = None if fmu_dir is None else os.fspath(fmu_dir)
-    futures = client.map(
-        _problem_chunk,
-        [xs[k : k + size] for k in starts],
-        experiment=exp_arg,
-        fmu_dir=fmu,
-        stop_time=stop_time,
-        retries=retries,
-        pure=False,
-        key=f"fescycle-population-{_task_name(exp_arg)}",
-    )
-    out: list = []
-    for part in client.gather(futures):
-        out.extend(part)
-    return out
+    with connected(client, timeout) as c:
+        bar = _progress.bar(progress, f"evaluate {_progress.name(exp_arg)}", "candidate", total=len(xs))
+        try:
+            return _population(c, exp_arg, xs, chunk_size, retries, fmu, stop_time, bar)
+        finally:
+            _progress.close(bar)
+
+
+def _population(client: Client, exp_arg: str, xs: Sequence[Sequence[float]], chunk_size: Optional[int], retries: int,
+                fmu: Optional[str], stop_time: Optional[float], bar: Any) -> list:
+    """:func:`evaluate_population` on a connected client, moving ``bar`` (or None)."""
+    if chunk_size is not None and chunk_size < 1:
+        raise FescycleError(f"chunk_size = {chunk_size} must be at least 1")
+    rows = [list(map(float, x)) for x in xs]
+    if not rows:
+        return []
+    size = chunk_size or max(1, math.ceil(len(rows) / _workers(client)))
+    starts = list(range(0, len(rows), size))
+    parts: dict = {}
+    chunks = [(k, rows[k : k + size]) for k in starts]
+    for start, part in _completed(client, _problem_chunk, chunks, retries, f"fescycle-population-{_task_name(exp_arg)}",
+                                  experiment=exp_arg, fmu_dir=fmu, stop_time=stop_time):
+        parts[start] = part
+        if bar is not None:
+            bar.update(len(part))
+    return [r for k in starts for r in parts[k]]

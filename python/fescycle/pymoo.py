@@ -2,17 +2,15 @@
 
 :class:`FescycleProblem` is vectorised: pymoo hands it the whole population per call, and
 the population is split into chunks evaluated in parallel on a dask.distributed cluster
-(:func:`fescycle.dask.evaluate_population`), or in this process without a client. So
-pymoo's NSGA-II (or any of its algorithms) can drive the thesis's 6.3 optimisation::
+(as :func:`fescycle.dask.evaluate_population` does), or in this process without a client.
+So pymoo's NSGA-II (or any of its algorithms) can drive the thesis's 6.3 optimisation::
 
-    from distributed import Client, LocalCluster
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.optimize import minimize
     from fescycle.pymoo import FescycleProblem
 
-    client = Client(LocalCluster(n_workers=2, threads_per_worker=1))
-    problem = FescycleProblem("ch6.3-nsga2", client=client)
-    res = minimize(problem, NSGA2(pop_size=40), ("n_gen", 100), seed=1)
+    with FescycleProblem("ch6.3-nsga2", "tcp://10.0.0.5:8786") as problem:  # or a Client
+        res = minimize(problem, NSGA2(pop_size=40), ("n_gen", 100), seed=1)
 
 Variables, bounds and objectives are the experiment's (``[optimize.variables]``,
 ``objectives``, all minimised); each ``constraints`` bound becomes one inequality ``G <= 0``
@@ -27,6 +25,8 @@ from __future__ import annotations
 
 import math
 import os
+import weakref
+from contextlib import ExitStack
 from typing import Any, Optional, Union
 
 import numpy as np
@@ -36,8 +36,8 @@ try:
 except ImportError as e:  # pragma: no cover - the extra is missing
     raise ImportError("fescycle.pymoo needs pymoo: pip install 'fescycle[pymoo]'") from e
 
-from . import _native
-from .dask import _experiment_arg, evaluate_population
+from . import _native, _progress
+from .dask import _experiment_arg, _population, connected
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -48,8 +48,11 @@ FAILED = 1e12
 
 class FescycleProblem(_PymooProblem):
     """The optimisation experiment ``experiment`` (a shipped name such as ``"ch6.3-nsga2"``
-    or a file) as a vectorised pymoo problem; ``client`` a ``distributed.Client`` (None:
-    evaluate in this process), ``stop_time`` overrides the simulated time per evaluation."""
+    or a file) as a vectorised pymoo problem. ``client``: a ``distributed.Client``, a
+    scheduler's address (``"tcp://10.0.0.5:8786"``: connected here, within ``timeout`` s, and
+    kept until :meth:`close` or the end of a ``with`` block), or None (evaluate in this
+    process). ``stop_time`` overrides the simulated time per evaluation. ``progress``: a bar
+    counting the evaluations (default: when the session is interactive)."""
 
     def __init__(
         self,
@@ -59,14 +62,21 @@ class FescycleProblem(_PymooProblem):
         chunk_size: Optional[int] = None,
         stop_time: Optional[float] = None,
         fmu_dir: Optional[PathLike] = None,
+        timeout: float = 10.0,
+        progress: Optional[bool] = None,
     ):
         self.experiment = _experiment_arg(experiment)
-        self.client = client
         self.chunk_size = chunk_size
         self.stop_time = stop_time
         self.fmu_dir = None if fmu_dir is None else os.fspath(fmu_dir)
         # read and check up front (the models built at both bounds)
         self.native = _native.Problem(self.experiment, self.fmu_dir, stop_time)
+        _progress.wanted(progress)  # a bad value is refused here, not at the first evaluation
+        self.progress = progress
+        self._bar: Any = None
+        self._connection = ExitStack()
+        self.client = None if client is None else self._connection.enter_context(connected(client, timeout))
+        weakref.finalize(self, self._connection.close)
         variables = self.native.variables
         self.variable_names = [v[0] for v in variables]
         self.objective_names = list(self.native.objectives)
@@ -88,14 +98,29 @@ class FescycleProblem(_PymooProblem):
             vtype=float,
         )
 
+    def close(self) -> None:
+        """Close the progress bar, and the client if this problem connected it (an address)."""
+        _progress.close(self._bar)
+        self._bar = None
+        self._connection.close()
+
+    def __enter__(self) -> "FescycleProblem":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
     def _evaluate(self, X, out, *args, **kwargs):
         xs = np.atleast_2d(X).tolist()
+        if self._bar is None:
+            self._bar = _progress.bar(self.progress, f"{_progress.name(self.experiment)} evaluations", "run", total=0)
+        if self._bar is not None:
+            self._bar.total += len(xs)
+            self._bar.refresh()
         if self.client is None:
-            results = self.native.evaluate(xs)
+            results = self.native.evaluate(xs, _progress.reporter(self._bar, len(self.evaluations)))
         else:
-            results = evaluate_population(
-                self.experiment, xs, self.client, chunk_size=self.chunk_size, fmu_dir=self.fmu_dir, stop_time=self.stop_time
-            )
+            results = _population(self.client, self.experiment, xs, self.chunk_size, 2, self.fmu_dir, self.stop_time, self._bar)
         F = np.full((len(xs), self.n_obj), FAILED)
         G = np.full((len(xs), max(self.n_ieq_constr, 0)), FAILED)
         names = [c[0] for c in self.native.constraints]

@@ -112,3 +112,76 @@ def test_pymoo_nsga2_runs_a_small_budget_through_dask(client):
     ref = np.array(problem.reference_point)
     expected = HV(ref_point=ref)(np.array(feasible)) if feasible else 0.0
     assert problem.hypervolume() == pytest.approx(expected, rel=1e-12)
+
+
+def _clients(client) -> int:
+    """The clients the scheduler has now."""
+    return client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.clients))
+
+
+def _settles_at(client, n: int) -> bool:
+    deadline = time.time() + 10
+    while _clients(client) != n and time.time() < deadline:
+        time.sleep(0.05)
+    return _clients(client) == n
+
+
+def test_every_function_takes_an_address_and_closes_the_client_it_opened(client):
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.optimize import minimize
+
+    from fescycle.pymoo import FescycleProblem
+
+    address = client.scheduler.address
+    before = _clients(client)
+    table = fd.sweep("ch5.4", address)
+    assert len(table) == 58 and _settles_at(client, before), "the sweep's own client is closed"
+    problem = fescycle.Problem("ch6.3-nsga2")
+    xs = [[v[1] for v in problem.variables], [v[2] for v in problem.variables]]
+    assert fd.evaluate_population("ch6.3-nsga2", xs, address) == problem.evaluate(xs)
+    assert _settles_at(client, before)
+    with FescycleProblem("ch6.3-nsga2", address) as p:
+        assert _clients(client) == before + 1, "the problem keeps one client for all its populations"
+        minimize(p, NSGA2(pop_size=4, n_offsprings=4), ("n_gen", 2), seed=1, verbose=False)
+        assert len(p.evaluations) == 8
+    assert _settles_at(client, before), "leaving the with block closes the problem's client"
+    # a Client given is used, not closed
+    fd.sweep("ch5.4", client)
+    assert client.status == "running"
+
+
+@pytest.mark.parametrize("address", ["not-an-address", "tcp://host:port", "foo://10.0.0.5:8786"])
+def test_a_malformed_address_is_one_clear_error(address):
+    from fescycle.pymoo import FescycleProblem
+
+    calls = [
+        lambda: fd.sweep("ch5.4", address),
+        lambda: fd.evaluate_population("ch6.3-nsga2", [[0.0] * 11], address),
+        lambda: FescycleProblem("ch6.3-nsga2", address),
+    ]
+    for call in calls:
+        with pytest.raises(FescycleError, match=f"scheduler address '{address}' is not an address such as 'tcp://10.0.0.5:8786'"):
+            call()
+    with pytest.raises(FescycleError, match=r"cannot reach the Dask scheduler at tcp://127\.0\.0\.1:9 within 1 s"):
+        FescycleProblem("ch6.3-nsga2", "tcp://127.0.0.1:9", timeout=1)
+
+
+def test_sweep_and_problem_progress_report_and_turn_off(client, capsys):
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.optimize import minimize
+
+    from fescycle.pymoo import FescycleProblem
+
+    fd.sweep("ch5.4", client, progress=True)
+    err = capsys.readouterr().err
+    assert "sweep ch5.4" in err and "58/58" in err, err
+    for c in (client, None):  # on the cluster, and in this process
+        with FescycleProblem("ch6.3-nsga2", c, progress=True) as p:
+            minimize(p, NSGA2(pop_size=4, n_offsprings=4), ("n_gen", 2), seed=1, verbose=False)
+        err = capsys.readouterr().err
+        assert "ch6.3-nsga2 evaluations" in err and "8/8" in err, err
+    fd.sweep("ch5.4", client, progress=False)
+    with FescycleProblem("ch6.3-nsga2", client) as p:  # default: not interactive here
+        minimize(p, NSGA2(pop_size=4, n_offsprings=4), ("n_gen", 1), seed=1, verbose=False)
+    fd.evaluate_population("ch6.3-nsga2", [[v[1] for v in p.native.variables]], client, progress=False)
+    assert capsys.readouterr().err == ""
