@@ -58,8 +58,10 @@ from . import _native
 RPM = 2 * math.pi / 60
 
 #: Subject parameters drawn per episode: name -> (low, high). ``strength`` scales both
-#: legs' ``rf_f_max`` (450 N) and ``vs_f_max`` (2340 N); ``t_fat`` / ``t_rec`` are the
-#: Riener fatigue and recovery time constants of both muscles (18 s / 30 s by default).
+#: legs' ``rf_f_max`` and ``vs_f_max``, the values the scenario gives them (the muscle FMU's
+#: start values unless the scenario sets them: 450 N and 2340 N, thesis Table 4.3);
+#: ``t_fat`` / ``t_rec`` are the Riener fatigue and recovery time constants of both muscles
+#: (18 s / 30 s for the nominal subject).
 SUBJECT_RANGES = {
     "body_mass": (55.0, 90.0),
     "strength": (0.75, 1.15),
@@ -93,12 +95,25 @@ _ON_REQUEST = ("crank_angle", "cadence_reference", "right_force_drop", "left_for
 DEFAULT_OBSERVATIONS = tuple(o for o in _SOURCES if o not in _ON_REQUEST)
 
 
-def subject_overrides(subject: dict) -> dict:
-    """The parameter overrides (``instance.variable`` -> value) of a subject."""
+#: The muscle parameters a subject's ``strength`` scales, per leg.
+STRENGTH_PARAMETERS = tuple(f"{leg}.{p}" for leg in ("muscle_right", "muscle_left") for p in ("rf_f_max", "vs_f_max"))
+
+
+def scenario_strength(scenario: str, fmu_dir: Optional[str] = None) -> dict:
+    """The maximal forces ``strength = 1`` stands for in ``scenario``: each of
+    :data:`STRENGTH_PARAMETERS` -> the value the scenario gives it (its own setting, else the
+    muscle FMU's start value), N."""
+    _, values = _native.scenario_values(scenario, list(STRENGTH_PARAMETERS), fmu_dir)
+    return dict(zip(STRENGTH_PARAMETERS, values))
+
+
+def subject_overrides(subject: dict, strength: dict) -> dict:
+    """The parameter overrides (``instance.variable`` -> value) of a subject; ``strength``:
+    the forces of strength 1 (:func:`scenario_strength` of the scenario)."""
     o = {"bike.body_mass": float(subject["body_mass"])}
+    for name, f_max in strength.items():
+        o[name] = f_max * float(subject["strength"])
     for leg in ("muscle_right", "muscle_left"):
-        o[f"{leg}.rf_f_max"] = 450.0 * float(subject["strength"])
-        o[f"{leg}.vs_f_max"] = 2340.0 * float(subject["strength"])
         o[f"{leg}.t_fat"] = float(subject["t_fat"])
         o[f"{leg}.t_rec"] = float(subject["t_rec"])
     return o
@@ -153,9 +168,11 @@ class _Core:
         unknown = [o for o in observations if o not in _SOURCES]
         if unknown:
             raise _native.FescycleError(f"unknown observations {unknown}; known: {', '.join(_SOURCES)}")
+        step, _ = _native.scenario_values(scenario, [], fmu_dir)  # the communication step
+        self.strength = scenario_strength(scenario, fmu_dir)
         _number("cadence_reference_rpm", cadence_reference_rpm, 0.0, 200.0)
-        _number("action_period", action_period, 0.005, 60.0)
-        _number("episode_seconds", episode_seconds, 0.005, 1e6)
+        _number("action_period", action_period, step, 60.0)
+        _number("episode_seconds", episode_seconds, step, 1e6)
         _number("pulse_width_max", pulse_width_max, 1.0, 1000.0)
         _number("stimulation_weight", stimulation_weight, 0.0, 1e6)
         _number("fatigue_weight", fatigue_weight, 0.0, 1e6)
@@ -163,9 +180,9 @@ class _Core:
         _number("stall_seconds", stall_seconds, 0.0, 1e6)
         if episode_seconds < action_period:
             raise _native.FescycleError(f"episode_seconds = {episode_seconds} is shorter than one action ({action_period} s)")
-        steps = round(action_period / 0.005)
-        if abs(steps * 0.005 - action_period) > 1e-9:
-            raise _native.FescycleError(f"action_period = {action_period} s must be a whole number of 5 ms communication steps")
+        steps = round(action_period / step)
+        if abs(steps * step - action_period) > 1e-9:
+            raise _native.FescycleError(f"action_period = {action_period} s must be a whole number of the scenario's {step * 1000:g} ms communication steps")
         if randomize is None:
             randomize = subject is None
         elif subject is not None and randomize:
@@ -217,7 +234,7 @@ class _Core:
         parallel call. ``options``: ``subject`` (one subject for the reset systems) or
         ``subjects`` (one per system, with ``i`` None); otherwise drawn (``randomize``) or the
         fixed subject."""
-        idx = list(range(self.n)) if i is None else ([int(i)] if np.isscalar(i) else [int(k) for k in i])
+        idx = list(range(self.n)) if i is None else ([int(i)] if isinstance(i, (int, np.integer)) else [int(k) for k in i])
         options = options or {}
         if "subjects" in options:
             given = list(options["subjects"])
@@ -233,7 +250,7 @@ class _Core:
             else:
                 subj = dict(self.subject)
             self.subjects[k] = subj
-        overrides = [subject_overrides(self.subjects[k]) for k in idx]
+        overrides = [subject_overrides(self.subjects[k], self.strength) for k in idx]
         self.raw[idx] = np.asarray(self.native.reset(idx, overrides)).reshape(len(idx), -1)
         self.stalled[idx] = 0
         self.t[idx] = 0

@@ -125,7 +125,8 @@ def held_out_subjects(count: int, seed: int) -> list[dict]:
 def make_env(n: int, episode_seconds: float = 10.0, jobs: Optional[int] = None):
     from .gym import FesCyclingVectorEnv
 
-    return FesCyclingVectorEnv(n, "ch4.5.2", observations=OBSERVATIONS, action_period=0.005, episode_seconds=episode_seconds,
+    step, _ = _native.scenario_values("ch4.5.2", [])  # one action per communication step: the controller's tick
+    return FesCyclingVectorEnv(n, "ch4.5.2", observations=OBSERVATIONS, action_period=step, episode_seconds=episode_seconds,
                                randomize=False, jobs=jobs, observation_dtype=np.float64)
 
 
@@ -258,10 +259,11 @@ def _ga11_optimum(out: Path, jobs: Optional[int]) -> dict:
     return chosen
 
 
-def _subject_rows(subjects: list[dict], extra: dict) -> list[dict]:
-    from .gym import subject_overrides
+def _subject_rows(scenario: str, subjects: list[dict], extra: dict) -> list[dict]:
+    from .gym import scenario_strength, subject_overrides
 
-    return [{**extra, **subject_overrides(s)} for s in subjects]
+    strength = scenario_strength(scenario)
+    return [{**extra, **subject_overrides(s, strength)} for s in subjects]
 
 
 def compare(out: Path, held_out: int = 16, seed: int = 0, scenario: Optional[Path] = None, jobs: Optional[int] = None) -> dict:
@@ -291,7 +293,7 @@ def compare(out: Path, held_out: int = 16, seed: int = 0, scenario: Optional[Pat
     for name, scen, extra in cases:
         # Row 0: the nominal subject (the one the fuzzy law and the GA were tuned on); then
         # the held-out subjects.
-        t = batch(scen, _subject_rows([NOMINAL_SUBJECT] + subjects, extra), jobs=jobs)
+        t = batch(scen, _subject_rows(scen, [NOMINAL_SUBJECT] + subjects, extra), jobs=jobs)
         bad = t[t["status"] != "ok"]
         if len(bad):
             raise FescycleError(f"{name}: {len(bad)} runs failed: {bad['status'].iloc[0]}")

@@ -80,7 +80,7 @@ def test_the_vector_env_equals_single_envs_and_autoresets():
 def test_bad_settings_name_themselves():
     with pytest.raises(FescycleError, match="unknown observations"):
         fg.FesCyclingEnv(observations=["knee"])
-    with pytest.raises(FescycleError, match="whole number of 5 ms"):
+    with pytest.raises(FescycleError, match="whole number of the scenario.s 5 ms communication steps"):
         fg.FesCyclingEnv(action_period=0.0123)
     with pytest.raises(FescycleError, match="unknown subject parameters"):
         fg.FesCyclingEnv().reset(options={"subject": {"height": 2.0}})
@@ -270,3 +270,47 @@ def test_reset_of_a_list_of_systems_maps_each_override_to_its_system():
         one.reset(0, {"bike.body_mass": mass})
         assert one.step([300.0, 0.0])[0][0] == after[k], k
     assert len({after[0], after[1], after[2]}) == 3
+
+
+def _scenario_file(path, step: float, forces: dict) -> str:
+    """ch4.5.2 with another communication step and the muscles' maximal forces set."""
+    text = fescycle.scenarios()["ch4.5.2"].read_text()
+    for key in ("step", "interval"):  # the communication step and the recording interval
+        assert f"\n{key} = 0.005\n" in text
+        text = text.replace(f"\n{key} = 0.005\n", f"\n{key} = {step}\n")
+    for leg in ("muscle_right", "muscle_left"):
+        lines = "".join(f"{p} = {forces[p]}\n" for p in ("rf_f_max", "vs_f_max"))
+        text = text.replace(f"[parameters.{leg}]\n", f"[parameters.{leg}]\n{lines}")
+    path.write_text(text)
+    return str(path)
+
+
+def test_step_and_strength_come_from_the_scenario(tmp_path):
+    import fmpy
+
+    # The default scenario sets no maximal force: strength 1 is the muscle FMU's start values.
+    md = fmpy.read_model_description(str(fescycle.fmu_path("fes_muscle")))
+    start = {v.name: float(v.start) for v in md.modelVariables if v.name in ("rf_f_max", "vs_f_max")}
+    assert fg.scenario_strength("ch4.5.2") == {f"{leg}.{p}": start[p] for leg in ("muscle_right", "muscle_left") for p in start}
+
+    # A scenario of a 10 ms step whose muscles are stronger or weaker than the FMU's defaults.
+    strong = _scenario_file(tmp_path / "strong.toml", 0.01, {"rf_f_max": 400.0, "vs_f_max": 2000.0})
+    weak = _scenario_file(tmp_path / "weak.toml", 0.01, {"rf_f_max": 200.0, "vs_f_max": 1000.0})
+    env = fg.FesCyclingEnv(strong, action_period=0.05, episode_seconds=1.0, subject={"strength": 0.5})
+    assert env._core.native.action_period == pytest.approx(0.05)
+    assert env._core.native.max_actions == 20, "1 s of 50 ms actions, 5 steps of 10 ms each"
+    with pytest.raises(FescycleError, match="whole number of the scenario's 10 ms communication steps"):
+        fg.FesCyclingEnv(strong, action_period=0.025)
+    with pytest.raises(FescycleError, match=r"action_period = 0.005: must be finite, in \[0.01, 60\]"):
+        fg.FesCyclingEnv(strong, action_period=0.005)
+    # Half the strong subject is the weak one at full strength: the same forces, the same run.
+    same = fg.FesCyclingEnv(weak, action_period=0.05, episode_seconds=1.0, subject={"strength": 1.0})
+    nominal = fg.FesCyclingEnv(strong, action_period=0.05, episode_seconds=1.0, subject={"strength": 1.0})
+    runs = []
+    for e in (env, same, nominal):
+        obs = [e.reset(seed=0)[0]]
+        for _ in range(20):
+            obs.append(e.step(np.array([300.0, 300.0], dtype=np.float32))[0])
+        runs.append(np.array(obs))
+    assert np.array_equal(runs[0], runs[1])
+    assert not np.array_equal(runs[0], runs[2]), "strength scales the scenario's forces"
