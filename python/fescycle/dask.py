@@ -264,7 +264,7 @@ def _completed(client: Client, task, chunks: list, retries: int, key: str, **kwa
 
     futures = client.map(task, chunks, retries=retries, pure=False, key=key, **kwargs)
     try:
-        for _, result in as_completed(futures, with_results=True):
+        for _, result in as_completed(futures, loop=client.loop, with_results=True):
             yield result
     finally:
         for fut in futures:
