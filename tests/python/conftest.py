@@ -88,22 +88,19 @@ def unzipdir(fmu_id, fmu_path, _unzip_cache) -> Path:
     return _unzip_cache[fmu_id]
 
 
+def reference_file(fmu_id: str, suffix: str, what: str) -> Path:
+    """``modelDescriptions/<fmu_id>_<suffix>.csv``, written by `cargo xtask ref-results`."""
+    return require_file(MD_DIR / f"{fmu_id}_{suffix}.csv", f"{fmu_id}: {what}", "run `cargo xtask ref-results` to write it")
+
+
 @pytest.fixture
 def in_csv(fmu_id) -> Path:
-    return require_file(
-        MD_DIR / f"{fmu_id}_in.csv",
-        f"{fmu_id}: the standard case's input file",
-        "run `cargo xtask ref-results` to write it",
-    )
+    return reference_file(fmu_id, "in", "the standard case's input file")
 
 
 @pytest.fixture
 def ref_csv(fmu_id) -> Path:
-    return require_file(
-        MD_DIR / f"{fmu_id}_ref.csv",
-        f"{fmu_id}: the reference result",
-        "run `cargo xtask ref-results` to write it",
-    )
+    return reference_file(fmu_id, "ref", "the reference result")
 
 
 @pytest.fixture
