@@ -120,7 +120,8 @@ class FescycleProblem(_PymooProblem):
         if self.client is None:
             results = self.native.evaluate(xs, _progress.reporter(self._bar, len(self.evaluations)))
         else:
-            results = _population(self.client, self.experiment, xs, self.chunk_size, 2, self.fmu_dir, self.stop_time, self._bar)
+            results = _population(self.client, self.experiment, xs, chunk_size=self.chunk_size, retries=2, fmu=self.fmu_dir,
+                                  stop_time=self.stop_time, bar=self._bar)
         F = np.full((len(xs), self.n_obj), FAILED)
         G = np.full((len(xs), max(self.n_ieq_constr, 0)), FAILED)
         names = [c[0] for c in self.native.constraints]
