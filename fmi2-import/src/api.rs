@@ -1,47 +1,45 @@
 //! The `fmi2*` C functions of a loaded shared library, resolved once into plain function
-//! pointers (no symbol lookup after loading).
+//! pointers (no symbol lookup after loading), and [`c_text`], reading the C strings they and
+//! the FMU's logger calls hand over.
 
 use crate::error::{Error, Result};
-use fmi2_spec::c::Fmi2CallbackFunctions;
+use fmi2_spec::functions::{
+    Fmi2DoStep, Fmi2EnterInitializationMode, Fmi2ExitInitializationMode, Fmi2FreeInstance, Fmi2GetBoolean,
+    Fmi2GetBooleanStatus, Fmi2GetInteger, Fmi2GetReal, Fmi2GetRealStatus, Fmi2GetString, Fmi2GetTypesPlatform,
+    Fmi2GetVersion, Fmi2Instantiate, Fmi2Reset, Fmi2SetBoolean, Fmi2SetDebugLogging, Fmi2SetInteger, Fmi2SetReal,
+    Fmi2SetString, Fmi2SetupExperiment, Fmi2Terminate,
+};
 use libloading::Library;
-use std::ffi::{c_char, c_int};
-
+use std::ffi::{c_char, CStr};
 use std::path::Path;
 
 pub use fmi2_spec::c::Fmi2Component as Component;
 
-/// The FMI 2.0 Co-Simulation functions the master uses.
+/// The FMI 2.0 Co-Simulation functions the master uses, each of the type the standard's
+/// `fmi2FunctionTypes.h` gives it ([`fmi2_spec::functions`]).
 #[derive(Clone, Copy)]
 pub struct Fmi2Api {
-    pub get_version: unsafe extern "C" fn() -> *const c_char,
-    pub get_types_platform: unsafe extern "C" fn() -> *const c_char,
-    pub instantiate: unsafe extern "C" fn(
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const Fmi2CallbackFunctions,
-        c_int,
-        c_int,
-    ) -> Component,
-    pub free_instance: unsafe extern "C" fn(Component),
-    pub set_debug_logging: unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> c_int,
-    pub setup_experiment: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int,
-    pub enter_initialization_mode: unsafe extern "C" fn(Component) -> c_int,
-    pub exit_initialization_mode: unsafe extern "C" fn(Component) -> c_int,
-    pub terminate: unsafe extern "C" fn(Component) -> c_int,
-    pub reset: unsafe extern "C" fn(Component) -> c_int,
-    pub get_real: unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> c_int,
-    pub get_integer: unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> c_int,
-    pub get_boolean: unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> c_int,
-    pub get_string: unsafe extern "C" fn(Component, *const u32, usize, *mut *const c_char) -> c_int,
-    pub set_real: unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> c_int,
-    pub set_integer: unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> c_int,
-    pub set_boolean: unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> c_int,
-    pub set_string: unsafe extern "C" fn(Component, *const u32, usize, *const *const c_char) -> c_int,
-    pub do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int,
-    pub get_boolean_status: unsafe extern "C" fn(Component, c_int, *mut c_int) -> c_int,
-    pub get_real_status: unsafe extern "C" fn(Component, c_int, *mut f64) -> c_int,
+    pub get_version: Fmi2GetVersion,
+    pub get_types_platform: Fmi2GetTypesPlatform,
+    pub instantiate: Fmi2Instantiate,
+    pub free_instance: Fmi2FreeInstance,
+    pub set_debug_logging: Fmi2SetDebugLogging,
+    pub setup_experiment: Fmi2SetupExperiment,
+    pub enter_initialization_mode: Fmi2EnterInitializationMode,
+    pub exit_initialization_mode: Fmi2ExitInitializationMode,
+    pub terminate: Fmi2Terminate,
+    pub reset: Fmi2Reset,
+    pub get_real: Fmi2GetReal,
+    pub get_integer: Fmi2GetInteger,
+    pub get_boolean: Fmi2GetBoolean,
+    pub get_string: Fmi2GetString,
+    pub set_real: Fmi2SetReal,
+    pub set_integer: Fmi2SetInteger,
+    pub set_boolean: Fmi2SetBoolean,
+    pub set_string: Fmi2SetString,
+    pub do_step: Fmi2DoStep,
+    pub get_boolean_status: Fmi2GetBooleanStatus,
+    pub get_real_status: Fmi2GetRealStatus,
 }
 
 impl Fmi2Api {
@@ -94,5 +92,17 @@ impl Fmi2Api {
             get_boolean_status: sym!("fmi2GetBooleanStatus"),
             get_real_status: sym!("fmi2GetRealStatus"),
         })
+    }
+}
+
+/// A C string as Rust text (lossy; "" for NULL).
+///
+/// # Safety
+/// `p` must be NULL or a valid NUL-terminated string.
+pub(crate) unsafe fn c_text(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        CStr::from_ptr(p).to_string_lossy().into_owned()
     }
 }

@@ -1,13 +1,13 @@
 //! An opened `.fmu`: archive -> extracted directory -> parsed modelDescription -> loaded
 //! shared library with its `fmi2*` functions resolved once -> any number of instances
-//! ([`FmuInstance`]).
+//! ([`crate::FmuInstance`]; `Fmu::instantiate` lives with it in [`crate::instance`], so this
+//! module does not depend on that one).
 //!
 //! Built from `zip`, `quick-xml` (through [`fmi2_spec::md::parse`]) and `libloading`: no
 //! libclang and no C toolchain.
 
-use crate::api::Fmi2Api;
+use crate::api::{c_text, Fmi2Api};
 use crate::error::{Error, Result};
-use crate::instance::FmuInstance;
 use crate::model_info::ModelInfo;
 use libloading::Library;
 use std::path::{Path, PathBuf};
@@ -47,9 +47,9 @@ pub struct Fmu {
 }
 
 // SAFETY: `Fmi2Api` holds plain C function pointers into `_library`, which lives as long as
-// `Fmu`; the FMUs this project imports share no global state between instances (SPEC
-// section 9: "Instances share no global state"), and each instance is used by one thread at a
-// time (`FmuInstance` is `Send`, not `Sync`).
+// `Fmu`; the FMUs this project imports share no global state between instances (each
+// `fmi2Component` of `fmi2-export` owns all it uses), and each instance is used by one thread
+// at a time (`FmuInstance` is `Send`, not `Sync`).
 unsafe impl Send for Fmu {}
 unsafe impl Sync for Fmu {}
 
@@ -132,10 +132,6 @@ impl Fmu {
     pub fn resource_uri(&self) -> &str {
         &self.resource_uri
     }
-    /// A new instance of this FMU.
-    pub fn instantiate(self: &Arc<Self>, instance_name: &str) -> Result<FmuInstance> {
-        FmuInstance::new(self.clone(), instance_name)
-    }
 }
 
 /// A shared library that is cut short makes the dynamic loader fault (SIGBUS when it touches
@@ -160,18 +156,6 @@ fn check_elf(path: &Path) -> std::result::Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// A C string as Rust text (lossy; "" for NULL).
-///
-/// # Safety
-/// `p` must be NULL or a valid NUL-terminated string.
-pub(crate) unsafe fn c_text(p: *const std::ffi::c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        std::ffi::CStr::from_ptr(p).to_string_lossy().into_owned()
-    }
 }
 
 /// The model description of an FMU without extracting it or loading its library: for tools

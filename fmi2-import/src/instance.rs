@@ -1,6 +1,8 @@
-//! One instance of an imported FMU, driven through its C functions.
+//! One instance of an imported FMU, driven through its C functions, and
+//! [`Fmu::instantiate`], which makes it.
 
-use crate::archive::{c_text, Fmu};
+use crate::api::c_text;
+use crate::archive::Fmu;
 use crate::error::{Error, LogLines, Result};
 use crate::log::{take_lines, LogBuffer, LogLine, SharedLog};
 use crate::slave::{check, Slave};
@@ -17,13 +19,16 @@ use std::sync::Arc;
 /// and transmuted to the variadic type (see [`logger_ptr`]). That is sound where variadic
 /// and fixed arguments of pointer class are passed the same way: the x86_64 System V ABI
 /// (the 6th integer argument is in `r9` either way; the caller's `al` vector-register count
-/// is ignored by a non-variadic callee) and AAPCS64 on Linux. This importer only loads
-/// `binaries/linux64`.
+/// is ignored by a non-variadic callee), the Windows x64 convention (the 5th and 6th
+/// arguments are on the stack either way) and AAPCS64 on Linux. Apple's arm64 convention
+/// passes variadic arguments on the stack, so there the argument is never read
+/// ([`VARIADIC_AS_FIXED`]).
 ///
-/// Our FMUs always call the logger with the format `"%s"` and the message as that argument
-/// (SPEC section 9). For a format without any `%` the format is the message. For any other
-/// format (another FMU's `"%d steps"`, say) the argument's type is unknown, so the format
-/// string itself is recorded, unexpanded, and the argument is never read.
+/// The project's FMUs always call the logger with the format `"%s"` and the message as that
+/// argument (`fmi2-export`'s C layer does). For a format without any `%` the format is the
+/// message. For any other format (another FMU's `"%d steps"`, say) the argument's type is
+/// unknown, so the format string itself is recorded, unexpanded, and the argument is never
+/// read.
 unsafe extern "C" fn logger(
     env: *mut c_void,
     _instance_name: *const c_char,
@@ -40,7 +45,7 @@ unsafe extern "C" fn logger(
         // alive for as long as the instance (the callbacks are freed after fmi2FreeInstance).
         let log = &*(env as *const std::sync::Mutex<LogBuffer>);
         let fmt = c_text(format);
-        let message = if fmt == "%s" {
+        let message = if fmt == "%s" && VARIADIC_AS_FIXED {
             c_text(arg)
         } else if !fmt.replace("%%", "").contains('%') {
             // No conversion at all ("%%" is a literal percent sign): the format is the text.
@@ -53,6 +58,10 @@ unsafe extern "C" fn logger(
         }
     }));
 }
+
+/// Whether a variadic pointer argument arrives where [`logger`] reads its fixed sixth
+/// argument: not on Apple arm64, where variadic arguments go on the stack.
+const VARIADIC_AS_FIXED: bool = !cfg!(all(target_vendor = "apple", target_arch = "aarch64"));
 
 type FixedLogger = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char);
 
@@ -80,6 +89,13 @@ pub struct FmuInstance {
 // SAFETY: the component is used from one thread at a time (`&mut self` methods); the FMUs
 // share no global state between instances.
 unsafe impl Send for FmuInstance {}
+
+impl Fmu {
+    /// A new instance of this FMU ([`FmuInstance::new`]).
+    pub fn instantiate(self: &Arc<Self>, instance_name: &str) -> Result<FmuInstance> {
+        FmuInstance::new(self.clone(), instance_name)
+    }
+}
 
 impl FmuInstance {
     /// `fmi2Instantiate` (Co-Simulation, not visible, logging of informational messages off:

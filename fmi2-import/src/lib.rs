@@ -1,6 +1,6 @@
 //! An FMI 2.0 Co-Simulation importer: everything a Rust program needs to load `.fmu` files
 //! and drive their instances, with no C toolchain or libclang (the C API is declared by hand
-//! from the standard's headers, see [`fmi2_spec::c`]).
+//! from the standard's headers, see [`fmi2_spec::c`] and [`fmi2_spec::functions`]).
 //!
 //! ```no_run
 //! use fmi2_import::{Fmu, Slave};
@@ -21,7 +21,7 @@
 //!
 //! - [`Fmu`] ([`archive`]): an opened `.fmu`: extracted to a temporary directory, its
 //!   modelDescription read into a [`ModelInfo`], its shared library loaded and the `fmi2*`
-//!   functions resolved once ([`Fmi2Api`]); any number of instances share it;
+//!   functions resolved once ([`Fmi2Api`], [`api`]); any number of instances share it;
 //! - [`FmuInstance`] ([`instance`]): one `fmi2Component`, with the FMU's log messages kept
 //!   in a bounded buffer ([`log`]) so a failed call can say *why*;
 //! - [`Slave`] ([`slave`]): the calls a co-simulation master makes, as a trait that
@@ -32,8 +32,8 @@
 //! - [`Error`]: every failure, naming the file, instance, function and the FMU's log lines.
 //!
 //! Shared with the project's exporter (`fmi2-export`) is only what both read from the
-//! standard, in the crate `fmi2-spec`: the C types of the API, the base types, causality,
-//! variability and status codes, and the modelDescription.xml schema.
+//! standard, in the crate `fmi2-spec`: the C types of the API and of its functions, the base
+//! types, causality, variability and status codes, and the modelDescription.xml schema.
 
 pub mod api;
 pub mod archive;
