@@ -23,17 +23,30 @@ impl fmt::Display for LogLines {
     }
 }
 
+/// A file that could not be read or written, or a directory not created: the path, what was
+/// being done and the system's reason, as `path: cannot <what>: <reason>`. The importer's
+/// [`Error::Io`]; the master's errors (crate `fescycle`) use it too.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: cannot {what}: {source}", path.display())]
+pub struct IoError {
+    pub path: PathBuf,
+    pub what: &'static str,
+    #[source]
+    pub source: std::io::Error,
+}
+
+impl IoError {
+    pub fn new(path: impl Into<PathBuf>, what: &'static str, source: std::io::Error) -> Self {
+        IoError { path: path.into(), what, source }
+    }
+}
+
 /// Every way importing or calling an FMU fails.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read, or a temporary directory created.
-    #[error("{}: cannot {what}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        what: &'static str,
-        #[source]
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] IoError),
 
     /// The `.fmu` is not a zip archive (or a damaged one).
     #[error("{}: not a readable FMU: the file is not a valid zip archive ({reason})", path.display())]
@@ -70,7 +83,7 @@ pub enum Error {
 
 impl Error {
     pub(crate) fn io(path: impl Into<PathBuf>, what: &'static str, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), what, source }
+        Error::Io(IoError::new(path, what, source))
     }
 }
 

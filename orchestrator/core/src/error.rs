@@ -46,20 +46,15 @@ impl fmt::Display for Location {
     }
 }
 
-pub use fmi2_import::error::LogLines;
+pub use fmi2_import::error::{IoError, LogLines};
 pub use fmi2_import::Status;
 
 /// Every way the master, the experiments and the CLI fail.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{}: cannot {what}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        what: &'static str,
-        #[source]
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] IoError),
 
     /// Loading an FMU or one of its calls failed (bad archive, missing binary or symbol,
     /// GUID mismatch, an `fmi2*` call returning an error, with the FMU's log).
@@ -144,7 +139,7 @@ fn unit_text(u: &str) -> String {
 
 impl Error {
     pub fn io(path: impl Into<PathBuf>, what: &'static str, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), what, source }
+        Error::Io(IoError::new(path, what, source))
     }
 }
 

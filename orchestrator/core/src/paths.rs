@@ -88,10 +88,10 @@ impl Shipped {
             return Ok(shipped);
         }
         let names: Vec<String> = self.list().into_iter().map(|s| s.0).collect();
-        Err(Error::Io {
-            path: p.to_path_buf(),
-            what: if self.kind == "scenario" { "find the scenario" } else { "find the experiment" },
-            source: std::io::Error::new(
+        Err(Error::io(
+            p,
+            if self.kind == "scenario" { "find the scenario" } else { "find the experiment" },
+            std::io::Error::new(
                 std::io::ErrorKind::NotFound,
                 format!(
                     "no such file, and no shipped {} of that name in {} (shipped: {})",
@@ -100,7 +100,7 @@ impl Shipped {
                     if names.is_empty() { "none".into() } else { names.join(", ") }
                 ),
             ),
-        })
+        ))
     }
 
     /// The shipped files: (name = file stem, path), sorted by name.
