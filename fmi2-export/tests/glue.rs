@@ -320,12 +320,9 @@ fn c_layer_instantiate_checks_and_logs_with_environment() {
         let guid = CString::new(Lag::GUID).unwrap();
         let name = CString::new("c-lag").unwrap();
         let cb = callbacks(42);
-        // callbacks struct copied: drop ours right after instantiate
-        let c = {
-            let tmp = callbacks(42);
-            ffi::instantiate::<Lag>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &tmp, 0, 0)
-        };
-        assert!(!c.is_null());
+        // The callbacks struct c_instance passes is a temporary, dropped right after
+        // fmi2Instantiate: the glue copied it.
+        let c = c_instance(42);
         assert_eq!(ffi::do_step::<Lag>(c, 0.0, 0.1, 0), Status::Error as c_int);
         let logged = LOGGED.lock().unwrap().iter().any(|(env, st, m)| *env == 42 && *st == 3 && m.contains("fmi2DoStep"));
         assert!(logged, "error logged with the caller's environment");
@@ -349,22 +346,13 @@ fn c_layer_instantiate_checks_and_logs_with_environment() {
 #[test]
 fn c_layer_fmu_state_serialize_round_trip() {
     unsafe {
-        let guid = CString::new(Lag::GUID).unwrap();
-        let name = CString::new("c-lag").unwrap();
-        let cb = callbacks(7);
-        let c = ffi::instantiate::<Lag>(name.as_ptr(), 1, guid.as_ptr(), c"file:///tmp/res/".as_ptr(), &cb, 0, 1);
-        assert_eq!(ffi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        assert_eq!(ffi::enter_initialization_mode::<Lag>(c), 0);
-        assert_eq!(ffi::exit_initialization_mode::<Lag>(c), 0);
+        let c = c_instance_at(7, c"file:///tmp/res/".as_ptr(), 1);
+        c_initialise(c);
         let vr_u = [vr::U];
         ffi::set_real::<Lag>(c, vr_u.as_ptr(), 1, [1.0].as_ptr());
         ffi::do_step::<Lag>(c, 0.0, 0.1, 0);
-        let mut s: *mut c_void = std::ptr::null_mut();
-        assert_eq!(ffi::get_fmu_state::<Lag>(c, &mut s), 0);
-        let mut size = 0usize;
-        assert_eq!(ffi::serialized_fmu_state_size::<Lag>(c, s, &mut size), 0);
-        let mut buf = vec![0u8; size];
-        assert_eq!(ffi::serialize_fmu_state::<Lag>(c, s, buf.as_mut_ptr(), size), 0);
+        let (mut s, buf) = c_saved_state(c);
+        let size = buf.len();
         let vr_y = [vr::Y];
         let mut y1 = [0.0];
         ffi::do_step::<Lag>(c, 0.1, 0.1, 0);
@@ -440,11 +428,34 @@ fn time_that_would_not_advance_is_an_error() {
 
 /// A C-layer instance whose log goes to `LOGGED` tagged with `env`.
 unsafe fn c_instance(env: usize) -> *mut c_void {
+    c_instance_at(env, std::ptr::null(), 0)
+}
+
+/// A C-layer instance with a resource location and `loggingOn`, its log tagged with `env`.
+unsafe fn c_instance_at(env: usize, resources: *const c_char, logging_on: c_int) -> *mut c_void {
     let guid = CString::new(Lag::GUID).unwrap();
     let name = CString::new("c-lag").unwrap();
-    let c = ffi::instantiate::<Lag>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &callbacks(env), 0, 0);
+    let c = ffi::instantiate::<Lag>(name.as_ptr(), 1, guid.as_ptr(), resources, &callbacks(env), 0, logging_on);
     assert!(!c.is_null());
     c
+}
+
+/// Set up, enter and exit Initialization Mode through the C layer, each call `fmi2OK`.
+unsafe fn c_initialise(c: *mut c_void) {
+    assert_eq!(ffi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0), 0);
+    assert_eq!(ffi::enter_initialization_mode::<Lag>(c), 0);
+    assert_eq!(ffi::exit_initialization_mode::<Lag>(c), 0);
+}
+
+/// `fmi2GetFMUstate` of the instance and that state serialized, each call `fmi2OK`.
+unsafe fn c_saved_state(c: *mut c_void) -> (*mut c_void, Vec<u8>) {
+    let mut s: *mut c_void = std::ptr::null_mut();
+    assert_eq!(ffi::get_fmu_state::<Lag>(c, &mut s), 0);
+    let mut size = 0usize;
+    assert_eq!(ffi::serialized_fmu_state_size::<Lag>(c, s, &mut size), 0);
+    let mut buf = vec![0u8; size];
+    assert_eq!(ffi::serialize_fmu_state::<Lag>(c, s, buf.as_mut_ptr(), size), 0);
+    (s, buf)
 }
 
 #[test]
@@ -452,15 +463,9 @@ fn deserialize_writes_fmu_state_without_reading_it() {
     // A C master may pass an uninitialised fmi2FMUstate variable: the glue must not read it.
     unsafe {
         let c = c_instance(9);
-        assert_eq!(ffi::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        assert_eq!(ffi::enter_initialization_mode::<Lag>(c), 0);
-        assert_eq!(ffi::exit_initialization_mode::<Lag>(c), 0);
-        let mut s: *mut c_void = std::ptr::null_mut();
-        assert_eq!(ffi::get_fmu_state::<Lag>(c, &mut s), 0);
-        let mut size = 0usize;
-        assert_eq!(ffi::serialized_fmu_state_size::<Lag>(c, s, &mut size), 0);
-        let mut buf = vec![0u8; size];
-        assert_eq!(ffi::serialize_fmu_state::<Lag>(c, s, buf.as_mut_ptr(), size), 0);
+        c_initialise(c);
+        let (mut s, buf) = c_saved_state(c);
+        let size = buf.len();
         // garbage in the output variable: an address nothing is mapped at
         let mut garbage = 0xdead_beef_usize as *mut c_void;
         assert_eq!(ffi::deserialize_fmu_state::<Lag>(c, buf.as_ptr(), size, &mut garbage), 0);

@@ -100,6 +100,23 @@ pub fn set(inst: &mut InstanceCS, import: &Fmi2Import, name: &str, v: Val) -> Re
     }
 }
 
+/// Set the case's inputs.
+pub fn set_inputs(inst: &mut InstanceCS, import: &Fmi2Import, c: &Case) {
+    for (n, v) in c.inputs {
+        set(inst, import, n, *v).unwrap_or_else(|e| panic!("set input {n}: {e}"));
+    }
+}
+
+/// Initialise an instance just instantiated (or reset) with the case: the experiment from
+/// 0 s, the case's parameter at `param`, Initialization Mode with the inputs set, then exit.
+pub fn initialise(inst: &mut InstanceCS, import: &Fmi2Import, c: &Case, param: Val) {
+    inst.setup_experiment(None, 0.0, None).expect("setupExperiment");
+    set(inst, import, c.parameter.0, param).expect("set parameter");
+    inst.enter_initialization_mode().expect("enterInitializationMode");
+    set_inputs(inst, import, c);
+    inst.exit_initialization_mode().expect("exitInitializationMode");
+}
+
 /// Resident set size of this process in kB (Linux `/proc/self/statm`).
 pub fn rss_kb() -> u64 {
     let s = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");

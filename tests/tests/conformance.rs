@@ -3,7 +3,7 @@
 //! `suite!(module, "model_identifier")` generates the same tests for every packaged FMU;
 //! adding an FMU is one line here and one standard case in `src/lib.rs`.
 
-use conformance::{case, load, set, vr, Case, Val};
+use conformance::{case, initialise, load, set, set_inputs, vr, Case, Val};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
@@ -29,13 +29,7 @@ fn instantiate(import: &Fmi2Import, name: &str) -> InstanceCS {
 /// Instantiate, set the parameter value, initialise; inputs set.
 fn ready(import: &Fmi2Import, c: &Case, name: &str, param: Val) -> InstanceCS {
     let mut inst = instantiate(import, name);
-    inst.setup_experiment(None, 0.0, None).expect("setupExperiment");
-    set(&mut inst, import, c.parameter.0, param).expect("set parameter");
-    inst.enter_initialization_mode().expect("enterInitializationMode");
-    for (n, v) in c.inputs {
-        set(&mut inst, import, n, *v).unwrap_or_else(|e| panic!("set input {n}: {e}"));
-    }
-    inst.exit_initialization_mode().expect("exitInitializationMode");
+    initialise(&mut inst, import, c, param);
     inst
 }
 
@@ -86,9 +80,7 @@ fn outputs_in_initialization_mode_equal_those_after_exit(id: &str) {
     set(&mut inst, &import, c.parameter.0, c.parameter.2).expect("set parameter");
     inst.enter_initialization_mode().expect("enterInitializationMode");
     let before_inputs = read(&mut inst);
-    for (n, v) in c.inputs {
-        set(&mut inst, &import, n, *v).unwrap_or_else(|e| panic!("set input {n}: {e}"));
-    }
+    set_inputs(&mut inst, &import, &c);
     let in_init = read(&mut inst);
     inst.exit_initialization_mode().expect("exitInitializationMode");
     let after = read(&mut inst);
@@ -303,13 +295,7 @@ fn reset_and_rerun_identical(id: &str) {
     let mut inst = ready(&import, &c, "rerun", c.parameter.1);
     let first = run(&mut inst, &outs, 0, steps(&c));
     inst.reset().expect("reset");
-    inst.setup_experiment(None, 0.0, None).unwrap();
-    set(&mut inst, &import, c.parameter.0, c.parameter.1).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    for (n, v) in c.inputs {
-        set(&mut inst, &import, n, *v).unwrap();
-    }
-    inst.exit_initialization_mode().unwrap();
+    initialise(&mut inst, &import, &c, c.parameter.1);
     assert_eq!(run(&mut inst, &outs, 0, steps(&c)), first);
 }
 

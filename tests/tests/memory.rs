@@ -1,7 +1,7 @@
 //! 1000 instantiate/free cycles per FMU without growth in resident memory. A test binary of
 //! its own, with one test, so no other test allocates in the process while it measures.
 
-use conformance::{case, load, rss_kb, set};
+use conformance::{case, initialise, load, rss_kb};
 use fmi::fmi2::instance::{CoSimulation, Common};
 
 const H: f64 = 0.005;
@@ -11,13 +11,7 @@ fn instantiate_free_cycles_do_not_grow(id: &str) {
     let import = load(id);
     let cycle = || {
         let mut inst = import.instantiate_cs("cycle", false, false).expect("instantiate");
-        inst.setup_experiment(None, 0.0, None).unwrap();
-        set(&mut inst, &import, c.parameter.0, c.parameter.1).unwrap();
-        inst.enter_initialization_mode().unwrap();
-        for (n, v) in c.inputs {
-            set(&mut inst, &import, n, *v).unwrap();
-        }
-        inst.exit_initialization_mode().unwrap();
+        initialise(&mut inst, &import, &c, c.parameter.1);
         inst.do_step(0.0, H, true).unwrap();
         let s = inst.get_fmu_state().unwrap();
         let _ = inst.serialize_fmu_state(&s).unwrap();
