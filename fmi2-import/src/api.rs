@@ -1,5 +1,5 @@
 //! The `fmi2*` C functions of a loaded shared library, resolved once into plain function
-//! pointers (no symbol lookup after loading), and [`c_text`], reading the C strings they and
+//! pointers (no symbol lookup after loading), and `c_text`, reading the C strings they and
 //! the FMU's logger calls hand over.
 
 use crate::error::{Error, Result};

@@ -117,9 +117,10 @@ pub fn initialise(inst: &mut InstanceCS, import: &Fmi2Import, c: &Case, param: V
     inst.exit_initialization_mode().expect("exitInitializationMode");
 }
 
-/// Resident set size of this process in kB (Linux `/proc/self/statm`).
+/// Resident set size of this process in kB (Linux `/proc/self/statm`, 4 kB pages).
 pub fn rss_kb() -> u64 {
-    let s = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
+    let s = std::fs::read_to_string("/proc/self/statm")
+        .expect("/proc/self/statm: the resident set size is read the Linux way, not supported on this platform");
     let pages: u64 = s.split_whitespace().nth(1).and_then(|x| x.parse().ok()).expect("statm format");
     pages * 4
 }
