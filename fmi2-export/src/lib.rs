@@ -7,14 +7,18 @@
 //! - [`export_fmu!`]: the 34 `fmi2*` C symbols over [`Instance`], with pointer checks and
 //!   `catch_unwind` at every entry point;
 //! - [`md`]: drafting and checking the modelDescription XML against the Rust table;
-//! - [`fmu_variables!`]: one declaration per variable, from which a model's value references,
-//!   variable table and parameter/input binding come ([`declare`]).
+//! - [`fmu_variables!`]: one declaration per variable (or per array of variables), from which a
+//!   model's value references, variable table, parameter defaults and parameter/input binding
+//!   come ([`declare`]); [`modes!`]: a mode parameter's enum and named values ([`modes`]).
 
+pub mod blank;
 pub mod declare;
 pub mod model;
+pub mod modes;
 pub mod variables;
 
 pub use declare::Bind;
+pub use modes::{Item, Modes};
 pub use model::{Context, Level, Model};
 pub use variables::{by_name, Causality, EnumerationType, Num, Start, Values, VarType, Variability, Variable};
 pub mod check;

@@ -6,11 +6,13 @@
 //! causality, variability, start value, unit, display unit or description, on a variable
 //! present on one side only, on an incomplete `ModelStructure` (every output in `Outputs`,
 //! every output and calculated parameter in `InitialUnknowns`), on units used but not defined,
-//! on the capability flags the glue relies on, and on the log categories.
+//! on the capability flags the glue relies on, on the log categories, and on the items of mode
+//! parameters (the `fescycle` vendor annotation, `write_modes`) and enumerations.
 //! [`draft_xml`] writes a complete file from the Rust table, for a new model or variable.
 
 use crate::instance::LOG_CATEGORIES;
 use crate::model::Model;
+use crate::modes::Item as ModeValue;
 use crate::variables::{Causality, Start, VarType, Variability, Variable};
 pub use fmi2_spec::md::*;
 use std::collections::{BTreeSet, HashMap};
@@ -67,7 +69,13 @@ pub fn start_text(start: &Start) -> Option<String> {
     }
 }
 
-/// A complete modelDescription.xml for `M` (a draft: the committed file is what ships).
+/// A complete modelDescription.xml for `M`, described by [`Model::DESCRIPTION`] (a draft:
+/// the committed file is what ships; `cargo xtask md-draft` writes it).
+pub fn draft<M: Model>() -> String {
+    draft_xml::<M>(M::DESCRIPTION)
+}
+
+/// A complete modelDescription.xml for `M` with the model description `description`.
 pub fn draft_xml<M: Model>(description: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -114,6 +122,7 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
     }
     let _ = writeln!(s, "  </LogCategories>");
     let _ = writeln!(s, r#"  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>"#);
+    write_modes(&mut s, M::VARIABLES);
     let _ = writeln!(s, "  <ModelVariables>");
     for (i, v) in M::VARIABLES.iter().enumerate() {
         let _ = writeln!(s, "    <!-- {} -->", i + 1);
@@ -146,7 +155,7 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
         if v.max.is_finite() {
             let _ = write!(attrs, " max=\"{}\"", v.max);
         }
-        let element = if v.items.is_empty() { v.ty.xml_name() } else { "Enumeration" };
+        let element = if v.enumeration { "Enumeration" } else { v.ty.xml_name() };
         let _ = writeln!(s, "      <{element}{attrs}/>");
         let _ = writeln!(s, "    </ScalarVariable>");
     }
@@ -219,19 +228,76 @@ fn write_type_definitions(s: &mut String, vars: &[Variable]) {
     let _ = writeln!(s, "  <TypeDefinitions>");
     for v in types {
         let _ = writeln!(s, "    <SimpleType name=\"{}\">", xml_escape(v.declared_type));
-        if v.items.is_empty() {
+        if v.enumeration {
+            let _ = writeln!(s, "      <Enumeration>");
+            write_items(s, v.items, "        ");
+            let _ = writeln!(s, "      </Enumeration>");
+        } else {
             let unit = if v.unit.is_empty() { String::new() } else { format!(" unit=\"{}\"", xml_escape(v.unit)) };
             let _ = writeln!(s, "      <{}{unit}/>", v.ty.xml_name());
-        } else {
-            let _ = writeln!(s, "      <Enumeration>");
-            for (name, value) in v.items {
-                let _ = writeln!(s, "        <Item name=\"{}\" value=\"{value}\"/>", xml_escape(name));
-            }
-            let _ = writeln!(s, "      </Enumeration>");
         }
         let _ = writeln!(s, "    </SimpleType>");
     }
     let _ = writeln!(s, "  </TypeDefinitions>");
+}
+
+/// `<Item name value [description]/>` lines.
+fn write_items(s: &mut String, items: &[ModeValue], indent: &str) {
+    for i in items {
+        let d = if i.description.is_empty() { String::new() } else { format!(" description=\"{}\"", xml_escape(i.description)) };
+        let _ = writeln!(s, "{indent}<Item name=\"{}\" value=\"{}\"{d}/>", xml_escape(i.name), i.value);
+    }
+}
+
+/// The variables whose items the `fescycle` vendor annotation lists: Integer mode parameters
+/// (an Enumeration's items are those of its type).
+fn mode_variables(vars: &[Variable]) -> impl Iterator<Item = &Variable> {
+    vars.iter().filter(|v| !v.items.is_empty() && !v.enumeration)
+}
+
+/// `<VendorAnnotations><Tool name="fescycle"><Modes>`: the named values of each mode
+/// parameter. FMI 2.0 allows tool annotations on a ScalarVariable too, but the `fmi` crate
+/// (0.8) refuses an `<Annotations>` element there; the model-level annotation is valid for the
+/// FMI schema and read (or ignored) by FMPy, libcosim and the `fmi` crate alike. A `<Tool>`
+/// holds one element (fmi2Annotation.xsd), hence the `<Modes>` wrapper.
+fn write_modes(s: &mut String, vars: &[Variable]) {
+    if mode_variables(vars).next().is_none() {
+        return;
+    }
+    let _ = writeln!(s, "  <VendorAnnotations>");
+    let _ = writeln!(s, "    <Tool name=\"{TOOL}\">");
+    let _ = writeln!(s, "      <Modes>");
+    for v in mode_variables(vars) {
+        let _ = writeln!(s, "        <Variable name=\"{}\">", xml_escape(v.name));
+        write_items(s, v.items, "          ");
+        let _ = writeln!(s, "        </Variable>");
+    }
+    let _ = writeln!(s, "      </Modes>");
+    let _ = writeln!(s, "    </Tool>");
+    let _ = writeln!(s, "  </VendorAnnotations>");
+}
+
+/// The annotation's items of each mode parameter agree with the Rust table.
+fn check_modes(md: &ModelDescription, vars: &[Variable], errs: &mut Vec<String>) {
+    let xml: Vec<&ModeVariable> = md.modes().map(|m| m.variables.iter().collect()).unwrap_or_default();
+    for x in &xml {
+        let name = x.name.as_deref().unwrap_or("");
+        if !mode_variables(vars).any(|v| v.name == name) {
+            errs.push(format!("the {TOOL} annotation lists items of '{name}', which is not a mode parameter in Rust"));
+        }
+    }
+    for v in mode_variables(vars) {
+        let Some(x) = xml.iter().find(|x| x.name.as_deref() == Some(v.name)) else {
+            errs.push(format!("'{}': its items are missing from the {TOOL} annotation", v.name));
+            continue;
+        };
+        let as_xml = |i: &ModeValue| (Some(i.name.to_string()), Some(i.value.to_string()), Some(i.description.to_string()).filter(|d| !d.is_empty()));
+        let rust: Vec<_> = v.items.iter().map(as_xml).collect();
+        let written: Vec<_> = x.items.iter().map(|i| (i.name.clone(), i.value.clone(), i.description.clone())).collect();
+        if rust != written {
+            errs.push(format!("'{}': items {written:?} in the {TOOL} annotation, {rust:?} in Rust", v.name));
+        }
+    }
 }
 
 /// The `dependencies` of the InitialUnknown `vars[i]` (1-based indices, sorted): every Known
@@ -327,6 +393,7 @@ pub fn check_model_description<M: Model>(xml: &str) -> Result<(), Vec<String>> {
         let x = &md.model_variables.variables[i];
         compare_variable(v, x, &units, &types, &mut errs);
     }
+    check_modes(&md, M::VARIABLES, &mut errs);
     // model structure
     let n = md.model_variables.variables.len();
     let index_of = |name: &str| names.get(name).map(|i| i + 1);
@@ -441,11 +508,12 @@ fn compare_variable(
         .and_then(|t| t.enumeration.as_ref())
         .map(|e| e.items.iter().map(|i| (i.name.as_str(), i.value)).collect())
         .unwrap_or_default();
-    if xml_items != v.items {
-        errs.push(format!("'{name}': enumeration items {xml_items:?} in the XML, {:?} in Rust", v.items));
+    let rust_items: Vec<(&str, i32)> = if v.enumeration { v.items.iter().map(|i| (i.name, i.value)).collect() } else { Vec::new() };
+    if xml_items != rust_items {
+        errs.push(format!("'{name}': enumeration items {xml_items:?} in the XML, {rust_items:?} in Rust"));
     }
-    if x.enumeration.is_some() != !v.items.is_empty() {
-        errs.push(format!("'{name}': an <Enumeration> element in the XML exactly when Rust declares items"));
+    if x.enumeration.is_some() != v.enumeration {
+        errs.push(format!("'{name}': an <Enumeration> element in the XML exactly when Rust declares an enumeration"));
     }
     if !start_matches(&v.start, attrs.start.as_deref()) {
         errs.push(format!(
@@ -550,13 +618,21 @@ pub fn check_variable_table(vars: &[Variable]) -> Result<(), Vec<String>> {
         }
         if !v.items.is_empty() {
             if v.ty != VarType::Integer {
-                errs.push(format!("'{}': an enumeration is exchanged as Integer", v.name));
+                errs.push(format!("'{}': enumerations and modes are exchanged as Integer", v.name));
             }
             if let Start::Integer(k) = v.start {
-                if !v.is_item(k) {
+                if !v.items.iter().any(|i| i.value == k) {
                     errs.push(format!("'{}': start value {k} is not an item ({})", v.name, v.items_text()));
                 }
             }
+            for (k, i) in v.items.iter().enumerate() {
+                if v.items[..k].iter().any(|o| o.name == i.name || o.value == i.value) {
+                    errs.push(format!("'{}': item {} = {} repeats a name or value", v.name, i.name, i.value));
+                }
+            }
+        }
+        if v.enumeration && v.declared_type.is_empty() {
+            errs.push(format!("'{}': an enumeration needs a declared type", v.name));
         }
         if v.initial_exact && (matches!(v.causality, Causality::Parameter | Causality::Input) || v.start == Start::None) {
             errs.push(format!("'{}': initial=\"exact\" is for states' start values (not parameters or inputs), with a start value", v.name));
@@ -620,8 +696,8 @@ pub fn check_initial_dependencies<M: Model>() -> Result<(), Vec<String>> {
             let st = match (input.ty, input.start) {
                 (VarType::Real, Start::Real(x)) => base.set_real(&[input.vr], &[x + 1.0 + x.abs() * 0.1]),
                 (VarType::Integer, Start::Integer(x)) => {
-                    let other = match input.items.iter().find(|i| i.1 != x) {
-                        Some(i) => i.1,
+                    let other = match input.items.iter().find(|i| i.value != x) {
+                        Some(i) => i.value,
                         None => x.saturating_add(1),
                     };
                     base.set_integer(&[input.vr], &[other])

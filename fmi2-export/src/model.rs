@@ -92,6 +92,8 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     /// `guid` of the modelDescription.
     const GUID: &'static str;
+    /// The one-line `description` of the modelDescription (what the FMU models).
+    const DESCRIPTION: &'static str;
     /// Every scalar variable. Value references must be unique.
     const VARIABLES: &'static [Variable];
 

@@ -4,6 +4,7 @@
 //! `modelDescriptions/` are what ships; a test in every model crate
 //! ([`crate::md::check_model_description`]) fails when the two disagree.
 
+use crate::modes::Item;
 use serde::{Deserialize, Serialize};
 
 pub use fmi2_spec::{Causality, VarType, Variability};
@@ -23,8 +24,7 @@ pub enum Start {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EnumerationType {
     pub name: &'static str,
-    /// (name, value) of each item.
-    pub items: &'static [(&'static str, i32)],
+    pub items: &'static [Item],
 }
 
 /// One scalar variable as the modelDescription declares it.
@@ -54,9 +54,13 @@ pub struct Variable {
     /// (`declaredType`; `""`: none). Its unit (and items) are written on the type, not on
     /// the variable; every variable of one declared type has the same type, unit and items.
     pub declared_type: &'static str,
-    /// The items (name, value) of an Enumeration variable (exchanged as Integer; the XML
-    /// element is `<Enumeration>`); empty otherwise. Values outside the items are refused.
-    pub items: &'static [(&'static str, i32)],
+    /// The named values of an Integer mode parameter ([`crate::modes`]) or of an Enumeration
+    /// variable; empty otherwise.
+    pub items: &'static [Item],
+    /// An Enumeration variable (exchanged as Integer; the XML element is `<Enumeration>`, its
+    /// items those of the declared type): values outside the items are refused when set. A
+    /// mode parameter is an Integer with items (checked by its range and its binding).
+    pub enumeration: bool,
     /// `initial="exact"` on a non-input, non-parameter variable with a start value (the
     /// start value of a state): settable before `fmi2ExitInitializationMode`, a Known of the
     /// initialisation, not an InitialUnknown.
@@ -73,93 +77,64 @@ const fn type_of(start: Start) -> VarType {
 }
 
 impl Variable {
-    /// A fixed parameter (`causality="parameter" variability="fixed"`); the start value's
-    /// variant gives its type.
-    pub const fn parameter(
-        vr: u32,
-        name: &'static str,
-        start: Start,
-        unit: &'static str,
-        description: &'static str,
-    ) -> Self {
+    /// A variable with no unit, display unit, range, dependencies, declared type or items.
+    const fn of(vr: u32, name: &'static str, ty: VarType, causality: Causality, variability: Variability, start: Start) -> Self {
         Variable {
             name,
             vr,
-            ty: type_of(start),
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
+            ty,
+            causality,
+            variability,
             start,
-            unit,
+            unit: "",
             display_unit: "",
-            description,
+            description: "",
             min: f64::NEG_INFINITY,
             max: f64::INFINITY,
             depends: None,
             declared_type: "",
             items: &[],
+            enumeration: false,
             initial_exact: false,
         }
+    }
+
+    /// The variability of an input or output of type `ty`: continuous for Real, else discrete.
+    const fn signal(ty: VarType) -> Variability {
+        match ty {
+            VarType::Real => Variability::Continuous,
+            _ => Variability::Discrete,
+        }
+    }
+
+    /// A fixed parameter (`causality="parameter" variability="fixed"`); the start value's
+    /// variant gives its type.
+    pub const fn parameter(vr: u32, name: &'static str, start: Start, unit: &'static str, description: &'static str) -> Self {
+        Self::of(vr, name, type_of(start), Causality::Parameter, Variability::Fixed, start).unit(unit).described(description)
     }
 
     /// An input (Real: continuous; Integer/Boolean: discrete) with its start value.
-    pub const fn input(
-        vr: u32,
-        name: &'static str,
-        start: Start,
-        unit: &'static str,
-        description: &'static str,
-    ) -> Self {
+    pub const fn input(vr: u32, name: &'static str, start: Start, unit: &'static str, description: &'static str) -> Self {
         let ty = type_of(start);
-        Variable {
-            name,
-            vr,
-            ty,
-            causality: Causality::Input,
-            variability: match ty {
-                VarType::Real => Variability::Continuous,
-                _ => Variability::Discrete,
-            },
-            start,
-            unit,
-            display_unit: "",
-            description,
-            min: f64::NEG_INFINITY,
-            max: f64::INFINITY,
-            depends: None,
-            declared_type: "",
-            items: &[],
-            initial_exact: false,
-        }
+        Self::of(vr, name, ty, Causality::Input, Self::signal(ty), start).unit(unit).described(description)
     }
 
     /// A calculated output (Real: continuous; Integer/Boolean: discrete), no start value.
-    pub const fn output(
-        vr: u32,
-        name: &'static str,
-        ty: VarType,
-        unit: &'static str,
-        description: &'static str,
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            ty,
-            causality: Causality::Output,
-            variability: match ty {
-                VarType::Real => Variability::Continuous,
-                _ => Variability::Discrete,
-            },
-            start: Start::None,
-            unit,
-            display_unit: "",
-            description,
-            min: f64::NEG_INFINITY,
-            max: f64::INFINITY,
-            depends: None,
-            declared_type: "",
-            items: &[],
-            initial_exact: false,
-        }
+    pub const fn output(vr: u32, name: &'static str, ty: VarType, unit: &'static str, description: &'static str) -> Self {
+        Self::of(vr, name, ty, Causality::Output, Self::signal(ty), Start::None).unit(unit).described(description)
+    }
+
+    /// The variable's `description`.
+    pub const fn described(mut self, description: &'static str) -> Self {
+        self.description = description;
+        self
+    }
+
+    /// Rename the variable (an element of an array declaration).
+    pub const fn named(mut self, name: &'static str, vr: u32) -> Self {
+        self.name = name;
+        self.vr = vr;
+        self
     }
 
     /// Give an output a start value an importer may set before initialisation
@@ -182,17 +157,37 @@ impl Variable {
     pub const fn enumeration(mut self, e: &'static EnumerationType) -> Self {
         self.declared_type = e.name;
         self.items = e.items;
+        self.enumeration = true;
         self
     }
 
-    /// Whether `k` is an allowed value: one of the items of an enumeration, any for others.
+    /// Give an Integer variable named values ([`crate::modes`]): its `min` and `max` become
+    /// the smallest and largest item.
+    pub const fn modes(mut self, items: &'static [Item]) -> Self {
+        self.items = items;
+        let mut i = 0;
+        while i < items.len() {
+            let k = items[i].value as f64;
+            if i == 0 || k < self.min {
+                self.min = k;
+            }
+            if i == 0 || k > self.max {
+                self.max = k;
+            }
+            i += 1;
+        }
+        self
+    }
+
+    /// Whether `k` may be set: one of the items of an enumeration, any for others (a mode
+    /// parameter's value is checked by its range and its binding).
     pub fn is_item(&self, k: i32) -> bool {
-        self.items.is_empty() || self.items.iter().any(|i| i.1 == k)
+        !self.enumeration || self.items.iter().any(|i| i.value == k)
     }
 
     /// The items as `name = value, ...` for messages.
     pub fn items_text(&self) -> String {
-        self.items.iter().map(|(n, k)| format!("{n} = {k}")).collect::<Vec<_>>().join(", ")
+        self.items.iter().map(|i| format!("{} = {}", i.name, i.value)).collect::<Vec<_>>().join(", ")
     }
 
     /// Declare the smallest allowed value (in the variable's unit).

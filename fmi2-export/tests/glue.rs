@@ -2,7 +2,7 @@
 //! (a first-order lag `tau y' + y = k u`, solved exactly). The model lives only in this test.
 
 use fmi2_export::ffi;
-use fmi2_export::md::{check_model_description, draft_xml};
+use fmi2_export::md::{check_model_description, draft};
 use fmi2_export::{Context, Instance, Model, Start, State, Status, Values, VarType, Variable};
 use serde::{Deserialize, Serialize};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -19,10 +19,21 @@ mod vr {
     pub const POSITIVE: u32 = 302;
 }
 
+fmi2_export::modes! {
+    /// What `do_step` does.
+    enum LagMode {
+        /// step the lag
+        Normal = 1 => "normal",
+        /// panic in doStep
+        Panic = 2 => "panic",
+    }
+}
+
 const VARS: &[Variable] = &[
     Variable::parameter(vr::TAU, "tau", Start::Real(0.5), "s", "time constant").min(1e-3).max(100.0),
     Variable::parameter(vr::GAIN, "gain", Start::Real(2.0), "", "gain").tunable().min(-1e300).max(1e300),
-    Variable::parameter(vr::MODE, "mode", Start::Integer(1), "", "1 normal, 2 panic in doStep"),
+    Variable::parameter(vr::MODE, "mode", Start::Integer(LagMode::Normal as i32), "", "1 normal, 2 panic in doStep")
+        .modes(<LagMode as fmi2_export::Modes>::ITEMS),
     Variable::parameter(vr::ENABLED, "enabled", Start::Boolean(true), "", "switch"),
     Variable::parameter(vr::LABEL, "label", Start::String("lag"), "", "a string parameter"),
     Variable::input(vr::U, "u", Start::Real(0.0), "rad", "input").display("deg"),
@@ -42,6 +53,7 @@ struct Lag {
 impl Model for Lag {
     const MODEL_IDENTIFIER: &'static str = "lag";
     const GUID: &'static str = "{00000000-0000-0000-0000-00000000001a}";
+    const DESCRIPTION: &'static str = "test lag";
     const VARIABLES: &'static [Variable] = VARS;
     fn new() -> Self {
         Lag { tau: 0.0, y: 0.0, steps: 0, warned: false }
@@ -262,8 +274,12 @@ fn debug_logging_categories() {
 
 #[test]
 fn model_description_draft_checks_and_detects_drift() {
-    let xml = draft_xml::<Lag>("test lag");
+    let xml = draft::<Lag>();
+    assert!(xml.contains(r#"description="test lag""#));
     check_model_description::<Lag>(&xml).unwrap();
+    let annotation = "        <Variable name=\"mode\">\n          <Item name=\"normal\" value=\"1\" description=\"step the lag\"/>\n";
+    assert!(xml.contains(annotation), "{xml}");
+    assert!(xml.contains(r#"<Integer start="1" min="1" max="2"/>"#), "{xml}");
     let drifts = [
         ("valueReference=\"200\"", "valueReference=\"201\"", "valueReference"),
         ("start=\"0.5\"", "start=\"0.6\"", "start"),
@@ -272,10 +288,14 @@ fn model_description_draft_checks_and_detects_drift() {
         ("max=\"100\"", "", "max"),
         ("causality=\"input\"", "causality=\"parameter\"", "causality"),
         ("variability=\"tunable\"", "variability=\"fixed\"", "variability"),
-        ("<Integer start=\"1\"/>", "<Real start=\"1\"/>", "type"),
+        ("<Integer start=\"1\" min=", "<Real start=\"1\" min=", "type"),
         ("name=\"gain\"", "name=\"gain2\"", "missing"),
         ("      <Unknown index=\"7\"/>\n", "", "Outputs"),
         ("guid=\"{00000000", "guid=\"{10000000", "guid"),
+        ("name=\"panic\"", "name=\"crash\"", "item name"),
+        ("value=\"2\" description", "value=\"3\" description", "item value"),
+        ("description=\"step the lag\"", "description=\"step\"", "item description"),
+        ("<Variable name=\"mode\">", "<Variable name=\"tau\">", "annotated variable"),
     ];
     for (from, to, what) in drifts {
         assert!(xml.contains(from), "{from}");

@@ -1,12 +1,12 @@
 //! The modelDescription.xml schema of FMI 2.0 (`fmi2ModelDescription.xsd`,
 //! `fmi2ScalarVariable.xsd`, `fmi2Unit.xsd`, `fmi2VariableDependency.xsd`) as serde types read
-//! with quick-xml: the elements and attributes an importer and an exporter check use.
+//! with quick-xml: the elements and attributes an importer and an exporter check use, and the
+//! `fescycle` tool's vendor annotation (the named values of mode parameters, [`ModesAnnotation`]).
 //! Attribute defaults are the standard's (`causality` = local, `variability` = continuous,
 //! display-unit `factor` = 1, `offset` = 0).
 
 use crate::types::VarType;
 use serde::Deserialize;
-
 
 /// A parsed modelDescription.xml (the parts this project uses).
 #[derive(Debug, Deserialize)]
@@ -25,6 +25,8 @@ pub struct ModelDescription {
     pub type_definitions: Option<TypeDefinitions>,
     #[serde(rename = "LogCategories")]
     pub log_categories: Option<LogCategories>,
+    #[serde(rename = "VendorAnnotations")]
+    pub vendor_annotations: Option<VendorAnnotations>,
     #[serde(rename = "ModelVariables")]
     pub model_variables: ModelVariables,
     #[serde(rename = "ModelStructure")]
@@ -100,6 +102,62 @@ pub struct Item {
     pub value: i32,
     #[serde(rename = "@description")]
     pub description: Option<String>,
+}
+
+/// `<VendorAnnotations>`: one `<Tool>` per tool, each with at most one child element
+/// (`fmi2Annotation.xsd`); other tools' content is not read.
+#[derive(Debug, Deserialize, Default)]
+pub struct VendorAnnotations {
+    #[serde(rename = "Tool", default)]
+    pub tools: Vec<Tool>,
+}
+
+/// The name of the tool whose annotations this project writes and reads.
+pub const TOOL: &str = "fescycle";
+
+/// One `<Tool name="...">`. Only `<Modes>` is read, leniently (every attribute optional and
+/// text), so that another tool's content of the same element names cannot fail the parse;
+/// the reader of the `fescycle` tool's content checks it.
+#[derive(Debug, Deserialize)]
+pub struct Tool {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "Modes")]
+    pub modes: Option<ModesAnnotation>,
+}
+
+/// `<Modes>` of the `fescycle` tool: the named values of Integer mode parameters.
+#[derive(Debug, Deserialize, Default)]
+pub struct ModesAnnotation {
+    #[serde(rename = "Variable", default)]
+    pub variables: Vec<ModeVariable>,
+}
+
+/// `<Variable name="law">` and its `<Item name="pid" value="1" description="..."/>`s.
+#[derive(Debug, Deserialize)]
+pub struct ModeVariable {
+    #[serde(rename = "@name")]
+    pub name: Option<String>,
+    #[serde(rename = "Item", default)]
+    pub items: Vec<ModeItem>,
+}
+
+/// One named value as written (checked by the reader).
+#[derive(Debug, Deserialize)]
+pub struct ModeItem {
+    #[serde(rename = "@name")]
+    pub name: Option<String>,
+    #[serde(rename = "@value")]
+    pub value: Option<String>,
+    #[serde(rename = "@description")]
+    pub description: Option<String>,
+}
+
+impl ModelDescription {
+    /// The `<Modes>` of the `fescycle` tool's vendor annotation, if any.
+    pub fn modes(&self) -> Option<&ModesAnnotation> {
+        self.vendor_annotations.iter().flat_map(|v| v.tools.iter()).find(|t| t.name == TOOL).and_then(|t| t.modes.as_ref())
+    }
 }
 
 #[derive(Debug, Deserialize, Default)]
