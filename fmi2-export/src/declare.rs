@@ -62,7 +62,8 @@
 //!   modelDescription check read; each `key [= value]` calls the [`Variable`] builder of that
 //!   name (`unit`, `display`, `tunable`, `min`, `max`, ...);
 //! - `impl Default for P`: the declared start values, bound onto the blank `P`
-//!   ([`declared`], [`crate::blank`]). The start values and ranges are written here only: the
+//!   ([`declared`], [`crate::blank`]), or onto `base()` with the form `parameters -> P = base`
+//!   (for fields that are not FMU parameters). The start values and ranges are written here only: the
 //!   parameter struct derives no `Default` of its own, its physics sub-structs take theirs
 //!   from it, and a hand-written `validate()` keeps only rules across parameters (the glue
 //!   checks each declared range when a value is set and at fmi2ExitInitializationMode);
@@ -202,15 +203,11 @@ pub const fn flatten<const N: usize>(pieces: &[&[Variable]]) -> [Variable; N] {
     out
 }
 
-/// The declared start values bound onto the blank value (see [`crate::blank`]): what the
-/// `Default` that [`fmu_variables!`](crate::fmu_variables) writes for the parameter struct
-/// returns. Panics, naming the values, if a declared start value does not bind (a
+/// The declared start values bound onto `base` (the blank value, [`crate::blank`], or the
+/// model's own base): what the `Default` that [`fmu_variables!`](crate::fmu_variables)
+/// writes for the parameter struct returns. Panics, naming the values, if a declared start value does not bind (a
 /// declaration error every model crate's tests catch: they all build the defaults).
-pub fn declared<P: serde::de::DeserializeOwned>(
-    vars: &[Variable],
-    bind: fn(&Values, &mut P) -> Result<(), Vec<String>>,
-) -> P {
-    let mut p = crate::blank::blank::<P>().unwrap_or_else(|e| panic!("{e}"));
+pub fn declared<P>(vars: &[Variable], bind: fn(&Values, &mut P) -> Result<(), Vec<String>>, mut p: P) -> P {
     if let Err(e) = bind(&Values::from_variables(vars), &mut p) {
         panic!("the declared start values do not bind: {}", e.join("; "));
     }
@@ -221,7 +218,7 @@ pub fn declared<P: serde::de::DeserializeOwned>(
 #[macro_export]
 macro_rules! fmu_variables {
     (
-        parameters -> $pty:ty {
+        parameters -> $pty:ty $(= $base:path)? {
             $( $(#[doc = $pdoc:literal])* $pvr:literal $pname:ident $([ $($pk:literal)+ ])? : $pt:ident = $pstart:expr
                $(, $pkey:ident $(= $pval:expr)?)* $(=> $($pfield:ident).+ $([$pidx:literal])?)? ; )*
         }
@@ -279,7 +276,7 @@ macro_rules! fmu_variables {
         impl ::std::default::Default for $pty {
             /// The declared start values (`fmi2_export::declare::declared`).
             fn default() -> Self {
-                $crate::declare::declared(VARIABLES, bind_parameters)
+                $crate::declare::declared(VARIABLES, bind_parameters, $crate::__fmu_base!($pty $(, $base)?))
             }
         }
 
@@ -292,6 +289,18 @@ macro_rules! fmu_variables {
             $( $crate::__fmu_bind!(p, values, errors, $it, $ivr, $iname, [$($($ik)+)?]; $($($ifield).+ $([$iidx])?)?); )*
             if errors.is_empty() { Ok(p) } else { Err(errors) }
         }
+    };
+}
+
+/// The value the declared start values are bound onto: `base()`, else the blank value.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmu_base {
+    ($pty:ty) => {
+        $crate::blank::blank::<$pty>().unwrap_or_else(|e| panic!("{e}"))
+    };
+    ($pty:ty, $base:path) => {
+        $base()
     };
 }
 

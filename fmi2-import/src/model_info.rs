@@ -1,11 +1,12 @@
 //! What a master needs to know of a model: its variables (name, value reference, type,
 //! causality, variability, unit, display unit, start) and its unit definitions, read from a
 //! parsed modelDescription.xml ([`ModelInfo::from_model_description`]) or assembled by a
-//! caller that knows the model otherwise ([`ModelInfo::new`]).
+//! caller that knows the model otherwise ([`ModelInfo::new`]), with the named values of mode
+//! parameters ([`mode_items`]).
 //!
 //! Names are looked up here at set-up time only; a stepping loop works on value references.
 
-use fmi2_spec::md::{ModelDescription, TypeAttributes};
+use fmi2_spec::md::{ModelDescription, TypeAttributes, TOOL};
 use fmi2_spec::{Causality, VarType, Variability};
 use std::collections::HashMap;
 
@@ -28,8 +29,9 @@ pub struct VarInfo {
     pub min: Option<f64>,
     /// Declared `max`, if any.
     pub max: Option<f64>,
-    /// The items (name, value) of an Enumeration variable (exchanged as Integer); empty
-    /// otherwise.
+    /// The items (name, value) of an Enumeration variable (exchanged as Integer), or of an
+    /// Integer mode parameter as the `fescycle` vendor annotation lists them
+    /// ([`mode_items`]); empty otherwise.
     pub items: Vec<(String, i32)>,
     /// The `initial` attribute as written (`exact`, `approx`, `calculated`), if any.
     pub initial: Option<String>,
@@ -131,6 +133,7 @@ impl ModelInfo {
                 deps.insert(u.index, names);
             }
         }
+        let mut modes = mode_items(md)?;
         let mut variables = Vec::with_capacity(n);
         for (k, v) in md.model_variables.variables.iter().enumerate() {
             let bound = |t: Option<&String>, what: &str| -> Result<Option<f64>, String> {
@@ -160,6 +163,12 @@ impl ModelInfo {
                 .ok_or_else(|| format!("variable '{}' has an unknown variability \"{}\"", v.name, v.variability()))?;
             let min = pick(&attrs.min, |a| &a.min);
             let max = pick(&attrs.max, |a| &a.max);
+            let enumeration_items: Option<Vec<(String, i32)>> =
+                declared.and_then(|d| d.enumeration.as_ref()).map(|e| e.items.iter().map(|i| (i.name.clone(), i.value)).collect());
+            let annotated = modes.remove(&v.name);
+            if annotated.is_some() && (ty != VarType::Integer || v.enumeration.is_some()) {
+                return Err(format!("the {TOOL} annotation lists items of '{}', which is not an Integer variable", v.name));
+            }
             variables.push(VarInfo {
                 name: v.name.clone(),
                 vr: v.value_reference,
@@ -172,13 +181,13 @@ impl ModelInfo {
                 description: v.description.clone().unwrap_or_default(),
                 min: bound(min.as_ref(), "min")?,
                 max: bound(max.as_ref(), "max")?,
-                items: declared
-                    .and_then(|d| d.enumeration.as_ref())
-                    .map(|e| e.items.iter().map(|i| (i.name.clone(), i.value)).collect())
-                    .unwrap_or_default(),
+                items: enumeration_items.or(annotated).unwrap_or_default(),
                 initial: v.initial.clone(),
                 initial_dependencies: deps.remove(&(k + 1)),
             });
+        }
+        if let Some(name) = modes.keys().next() {
+            return Err(format!("the {TOOL} annotation lists items of '{name}', which is not a variable of the model"));
         }
         let units = md
             .unit_definitions
@@ -276,6 +285,46 @@ pub struct UnitError {
     pub accepted: String,
 }
 
+/// The most items one mode parameter may have, and the longest item name (bytes).
+pub const MAX_ITEMS: usize = 1000;
+pub const MAX_ITEM_NAME: usize = 200;
+
+/// The items of each Integer mode parameter, by variable name, from the `fescycle` tool's
+/// `<VendorAnnotations>` (`<Modes><Variable name><Item name value description/>...`; other
+/// tools' annotations are not read). A malformed entry (no or a repeated variable name, an item
+/// without a name, a value that is not an integer, a repeated name or value, more than
+/// [`MAX_ITEMS`] items or a name longer than [`MAX_ITEM_NAME`]) is an error naming it.
+pub fn mode_items(md: &ModelDescription) -> Result<HashMap<String, Vec<(String, i32)>>, String> {
+    let mut out = HashMap::new();
+    let Some(modes) = md.modes() else { return Ok(out) };
+    for var in &modes.variables {
+        let Some(name) = var.name.as_deref().filter(|n| !n.is_empty()) else {
+            return Err(format!("the {TOOL} annotation has a <Variable> without a name"));
+        };
+        let bad = |why: String| format!("the {TOOL} annotation of '{name}': {why}");
+        if var.items.len() > MAX_ITEMS {
+            return Err(bad(format!("{} items, more than {MAX_ITEMS}", var.items.len())));
+        }
+        let mut items: Vec<(String, i32)> = Vec::with_capacity(var.items.len());
+        for (k, i) in var.items.iter().enumerate() {
+            let item = i.name.as_deref().filter(|n| !n.is_empty()).ok_or_else(|| bad(format!("item {} has no name", k + 1)))?;
+            if item.len() > MAX_ITEM_NAME {
+                return Err(bad(format!("item {} has a name longer than {MAX_ITEM_NAME} bytes", k + 1)));
+            }
+            let text = i.value.as_deref().unwrap_or("");
+            let value = text.trim().parse::<i32>().map_err(|_| bad(format!("item '{item}' has the value \"{text}\", not an integer")))?;
+            if items.iter().any(|(n, v)| n == item || *v == value) {
+                return Err(bad(format!("item '{item}' = {value} repeats a name or value")));
+            }
+            items.push((item.to_string(), value));
+        }
+        if out.insert(name.to_string(), items).is_some() {
+            return Err(format!("the {TOOL} annotation lists '{name}' twice"));
+        }
+    }
+    Ok(out)
+}
+
 /// Levenshtein distance (for "did you mean" hints).
 pub fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
@@ -300,6 +349,59 @@ mod tests {
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("", "abc"), 3);
         assert_eq!(edit_distance("crank_speed", "crank_speed"), 0);
+    }
+
+    #[test]
+    fn mode_parameters_read_their_items_from_the_annotation() {
+        let md = fmi2_spec::md::parse(include_str!("../../modelDescriptions/fes_controller.xml")).unwrap();
+        let info = ModelInfo::from_model_description(&md).unwrap();
+        let law = info.find("law").unwrap();
+        assert_eq!(law.ty, VarType::Integer);
+        assert_eq!((law.item("pid"), law.item("mamdani"), law.item("pattern"), law.item("fuzzy")), (Some(1), Some(2), Some(3), None));
+        assert!(info.find("sample_period").unwrap().items.is_empty());
+    }
+
+    /// A minimal modelDescription with an Integer `law` and the given vendor annotations.
+    fn with_annotation(annotations: &str) -> Result<ModelInfo, String> {
+        let xml = format!(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="g"><CoSimulation modelIdentifier="m"/>{annotations}<ModelVariables>
+            <ScalarVariable name="law" valueReference="0" causality="parameter" variability="fixed"><Integer start="1"/></ScalarVariable>
+            <ScalarVariable name="gain" valueReference="1" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>
+            </ModelVariables><ModelStructure/></fmiModelDescription>"#
+        );
+        ModelInfo::from_model_description(&fmi2_spec::md::parse(&xml)?)
+    }
+
+    fn modes(variables: &str) -> String {
+        format!(r#"<VendorAnnotations><Tool name="other"><Modes><Variable><Whatever/></Variable></Modes></Tool><Tool name="fescycle"><Modes>{variables}</Modes></Tool></VendorAnnotations>"#)
+    }
+
+    #[test]
+    fn malformed_annotations_are_named_and_other_tools_ignored() {
+        let ok = with_annotation(&modes(r#"<Variable name="law"><Item name="a" value="1"/><Item name="b" value=" 2 "/></Variable>"#)).unwrap();
+        assert_eq!(ok.find("law").unwrap().items, vec![("a".to_string(), 1), ("b".to_string(), 2)]);
+        let other = with_annotation(r#"<VendorAnnotations><Tool name="x"><Anything a="1"><Item/></Anything></Tool></VendorAnnotations>"#).unwrap();
+        assert!(other.find("law").unwrap().items.is_empty());
+        let cases = [
+            (r#"<Variable name="law"><Item name="a" value="one"/></Variable>"#, "not an integer"),
+            (r#"<Variable name="law"><Item value="1"/></Variable>"#, "has no name"),
+            (r#"<Variable name="law"><Item name="a" value="1"/><Item name="a" value="2"/></Variable>"#, "repeats"),
+            (r#"<Variable name="law"><Item name="a" value="1"/><Item name="b" value="1"/></Variable>"#, "repeats"),
+            (r#"<Variable><Item name="a" value="1"/></Variable>"#, "without a name"),
+            (r#"<Variable name="law"/><Variable name="law"/>"#, "twice"),
+            (r#"<Variable name="gain"><Item name="a" value="1"/></Variable>"#, "not an Integer variable"),
+            (r#"<Variable name="nope"><Item name="a" value="1"/></Variable>"#, "not a variable of the model"),
+        ];
+        for (xml, why) in cases {
+            let e = with_annotation(&modes(xml)).unwrap_err();
+            assert!(e.contains(why), "{xml}: {e}");
+        }
+        let many: String = (0..=MAX_ITEMS).map(|k| format!(r#"<Item name="i{k}" value="{k}"/>"#)).collect();
+        let e = with_annotation(&modes(&format!(r#"<Variable name="law">{many}</Variable>"#))).unwrap_err();
+        assert!(e.contains("more than 1000"), "{e}");
+        let long = "n".repeat(MAX_ITEM_NAME + 1);
+        let e = with_annotation(&modes(&format!(r#"<Variable name="law"><Item name="{long}" value="1"/></Variable>"#))).unwrap_err();
+        assert!(e.contains("longer than"), "{e}");
     }
 
     #[test]

@@ -38,54 +38,29 @@ use crate::fuzzy::{sigma_for_half_overlap, AndOp, FuzzyInput, Mf, RuleBase, Suge
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 
-/// `clutch_logic` parameter values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ClutchLogic {
-    Off = 0,
-    /// Chapter 3 scenario II and chapter 5: Boolean logic on crank and flywheel speed.
-    BooleanCrank = 1,
-    /// Chapter 4 (and 5.6, 6): Sugeno logic on crank and flywheel speed, Table 4.5.
-    FuzzyCrank = 2,
-    /// Chapter 3 scenario I: Sugeno logic on knee speed, flywheel speed, tracking-error
-    /// sign and crank side, Table 3.2.
-    FuzzyKnee = 3,
-}
-
-impl ClutchLogic {
-    pub fn from_int(v: i32) -> Option<Self> {
-        match v {
-            0 => Some(Self::Off),
-            1 => Some(Self::BooleanCrank),
-            2 => Some(Self::FuzzyCrank),
-            3 => Some(Self::FuzzyKnee),
-            _ => None,
-        }
+fmi2_export::modes! {
+    /// `clutch_logic` parameter values.
+    #[derive(Serialize, Deserialize)]
+    pub enum ClutchLogic {
+        /// no logic, the clutch stays released
+        Off = 0 => "off",
+        /// Boolean logic on crank and flywheel speed, ch. 3 scenario II, ch. 5
+        BooleanCrank = 1 => "boolean_crank",
+        /// Sugeno logic on crank and flywheel speed, Table 4.5 (ch. 4, 5.6, 6)
+        FuzzyCrank = 2 => "fuzzy_crank",
+        /// Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I)
+        FuzzyKnee = 3 => "fuzzy_knee",
     }
 }
 
-impl fmi2_export::Bind<i32> for ClutchLogic {
-    fn bind(v: i32) -> Result<Self, String> {
-        ClutchLogic::from_int(v).ok_or_else(|| "must be 0 (off), 1 (boolean_crank), 2 (fuzzy_crank) or 3 (fuzzy_knee)".to_string())
-    }
-}
-
-/// `clutch_rule_table` values: the diagonal of Tables 4.5 and 3.2 (module docs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum RuleTable {
-    /// The tables as printed: Off on the diagonal.
-    Printed = 0,
-    /// The diagonal decided by the speed difference, as the thesis's principle says.
-    #[default]
-    Principle = 1,
-}
-
-impl fmi2_export::Bind<i32> for RuleTable {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            0 => Ok(RuleTable::Printed),
-            1 => Ok(RuleTable::Principle),
-            _ => Err("must be 0 (tables as printed) or 1 (diagonal by the speed difference)".into()),
-        }
+fmi2_export::modes! {
+    /// `clutch_rule_table` values: the diagonal of Tables 4.5 and 3.2 (module docs).
+    #[derive(Serialize, Deserialize)]
+    pub enum RuleTable {
+        /// Off on the diagonal, as printed
+        Printed = 0 => "printed",
+        /// decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)
+        Principle = 1 => "principle",
     }
 }
 
@@ -167,28 +142,16 @@ pub struct ClutchSets {
 }
 
 impl Default for ClutchSets {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        ClutchSets {
-            spacing: 5.0 * PI / 30.0,
-            knee_speed_max: 6.0,
-            knee_error_width: 2.0f64.to_radians(),
-            knee_right_centre: 90.0f64.to_radians(),
-        }
+        crate::controller::ControllerParams::default().clutch_sets
     }
 }
 
 impl ClutchSets {
+    /// The Right set's centre lies in [0, 2 pi) (its declared range includes 2 pi, the same
+    /// angle); the other ranges are declared in [`crate::fmu`] and checked by the FMI glue.
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |n: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{n} = {v} is invalid: must be > 0"))
-            }
-        };
-        pos("clutch_mf_spacing", self.spacing)?;
-        pos("knee_logic_speed_max", self.knee_speed_max)?;
-        pos("knee_logic_error_width", self.knee_error_width)?;
         if !(self.knee_right_centre.is_finite() && (0.0..TAU).contains(&self.knee_right_centre)) {
             return Err(format!(
                 "knee_logic_right_centre = {} rad is outside [0, 2 pi)",

@@ -28,48 +28,34 @@ use crate::pattern::Pattern;
 use crate::phases::{own_angle, Leg, Phase, PhasePlan, Window};
 use crate::stimulation::{pd_fuzzy_system, ErrorRate, FuzzyGains, Pid, PidGains, TABLE_4_4};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
-/// `reference_mode` values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ReferenceMode {
-    KneeTrajectory = 1,
-    Cadence = 2,
-}
-
-impl fmi2_export::Bind<i32> for ReferenceMode {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            1 => Ok(ReferenceMode::KneeTrajectory),
-            2 => Ok(ReferenceMode::Cadence),
-            _ => Err("must be 1 (knee trajectory) or 2 (cadence)".into()),
-        }
+fmi2_export::modes! {
+    /// `reference_mode` values.
+    #[derive(Serialize, Deserialize)]
+    pub enum ReferenceMode {
+        /// knee trajectory, chapter 3: inputs right/left_knee_reference
+        KneeTrajectory = 1 => "knee_trajectory",
+        /// cadence, chapters 4-6
+        Cadence = 2 => "cadence",
     }
 }
 
-/// `law` values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Law {
-    Pid = 1,
-    Fuzzy = 2,
-    /// A learned pattern of crank angle and error ([`crate::pattern`]; not in the thesis).
-    Pattern = 3,
-}
-
-impl fmi2_export::Bind<i32> for Law {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            1 => Ok(Law::Pid),
-            2 => Ok(Law::Fuzzy),
-            3 => Ok(Law::Pattern),
-            _ => Err("must be 1 (pid), 2 (fuzzy) or 3 (pattern)".into()),
-        }
+fmi2_export::modes! {
+    /// `law` values.
+    #[derive(Serialize, Deserialize)]
+    pub enum Law {
+        /// PID, eq. 3.1, derivative filter, anti-windup
+        Pid = 1 => "pid",
+        /// Mamdani PD-like fuzzy, Tables 3.1/4.4
+        Fuzzy = 2 => "mamdani",
+        /// learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis ([`crate::pattern`])
+        Pattern = 3 => "pattern",
     }
 }
 
-/// Every controller parameter. `Default` = the thesis's values: chapter 6's Table 6.1
-/// (the MOGA solution the thesis selected: K1..K9, K11) for the cadence fuzzy push law and
-/// the clutch, section 3.3.1's PID gains.
+/// Every controller parameter. `Default` = the start values declared in [`crate::fmu`]: the
+/// thesis's values, chapter 6's Table 6.1 (the MOGA solution the thesis selected: K1..K9, K11)
+/// for the cadence fuzzy push law and the clutch, section 3.3.1's PID gains.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerParams {
     /// Controller sample period (s); the thesis samples at 200 Hz.
@@ -114,74 +100,17 @@ pub struct ControllerParams {
     pub pattern: Pattern,
 }
 
-impl Default for ControllerParams {
-    fn default() -> Self {
-        ControllerParams {
-            sample_period: 0.005,
-            reference_mode: ReferenceMode::Cadence,
-            law: Law::Fuzzy,
-            cadence_reference: 35.0 * PI / 30.0,
-            cadence_reference_from_input: false,
-            pulse_width_max: 500.0,
-            push: Window::deg(9.8227, 122.2180),
-            resist_enabled: false,
-            resist: Window::deg(300.0, 350.0),
-            push_fuzzy: FuzzyGains::TABLE_6_1,
-            // Not printed for chapters 4-6: the push input/output gains, no reference pulse
-            // width and a one-sided output (stimulate only to brake).
-            resist_fuzzy: FuzzyGains { k4: 0.0, k6: 0.0, k7: 1.0, ..FuzzyGains::TABLE_6_1 },
-            push_pid: PidGains::PID_1_4,
-            resist_pid: PidGains::PID_2_3,
-            derivative_filter_time: 0.01,
-            clutch_logic: ClutchLogic::FuzzyCrank,
-            favsf: 0.3201,
-            clutch_activation_time: 1.6429,
-            clutch_threshold: 0.5,
-            clutch_min_dwell: 0.0,
-            clutch_hysteresis: 0.0,
-            clutch_sets: ClutchSets::default(),
-            clutch_rule_table: RuleTable::Principle,
-            pattern: Pattern::default(),
-        }
-    }
-}
-
-fn check(name: &str, v: f64, ok: bool, range: &str) -> Result<(), String> {
-    if v.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(format!("{name} = {v} is invalid: must be {range}"))
-    }
-}
-
 impl ControllerParams {
+    /// The rules across parameters (each parameter's own range is declared in
+    /// [`crate::fmu`] and checked by the FMI glue): the windows ([`PhasePlan::validate`], the
+    /// resist window also while resist is off) and K6 <= K7 of both fuzzy laws.
     pub fn validate(&self) -> Result<(), String> {
-        let ts = self.sample_period;
-        check("sample_period", ts, ts > 0.0 && ts <= 1.0, "in (0, 1] s")?;
-        let r = self.cadence_reference;
-        check("cadence_reference", r, r >= 0.0, ">= 0 rad/s")?;
-        let m = self.pulse_width_max;
-        check("pulse_width_max", m, m > 0.0, "> 0 us")?;
         self.phase_plan().validate()?;
         if !self.resist_enabled {
             self.resist.validate("resist")?;
         }
         self.push_fuzzy.validate("")?;
         self.resist_fuzzy.validate("resist_")?;
-        self.push_pid.validate("push_")?;
-        self.pattern.validate()?;
-        self.resist_pid.validate("resist_")?;
-        let tf = self.derivative_filter_time;
-        check("derivative_filter_time", tf, tf >= 0.0, ">= 0 s")?;
-        check("favsf", self.favsf, self.favsf > 0.0, "> 0")?;
-        let ta = self.clutch_activation_time;
-        check("clutch_activation_time", ta, ta >= 0.0, ">= 0 s")?;
-        let th = self.clutch_threshold;
-        check("clutch_threshold", th, (0.0..1.0).contains(&th), "in [0, 1)")?;
-        let d = self.clutch_min_dwell;
-        check("clutch_min_dwell", d, d >= 0.0, ">= 0 s")?;
-        let h = self.clutch_hysteresis;
-        check("clutch_hysteresis", h, h >= 0.0, ">= 0 rad/s")?;
         self.clutch_sets.validate()
     }
 
@@ -282,11 +211,10 @@ impl Controller {
         })
     }
 
-    /// Change the tunable cadence reference between steps.
-    pub fn set_cadence_reference(&mut self, r: f64) -> Result<(), String> {
-        check("cadence_reference", r, r >= 0.0, ">= 0 rad/s")?;
+    /// Change the tunable cadence reference between steps (the FMI glue has checked its
+    /// declared range).
+    pub fn set_cadence_reference(&mut self, r: f64) {
         self.params.cadence_reference = r;
-        Ok(())
     }
 
     pub fn outputs(&self) -> &Outputs {
@@ -433,6 +361,7 @@ impl Controller {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
     use approx::assert_abs_diff_eq;
 
     fn cadence_inputs(crank_speed: f64, fly: f64) -> Inputs {
@@ -488,17 +417,16 @@ mod tests {
 
     #[test]
     fn invalid_parameters_name_themselves() {
+        // Single-parameter ranges (sample_period, favsf, clutch_threshold, pulse_width_max)
+        // are declared and checked by the glue: tests/fmu.rs.
         let base = ControllerParams::default();
         let cases: Vec<(ControllerParams, &str)> = vec![
-            (ControllerParams { sample_period: -0.005, ..base }, "sample_period"),
-            (ControllerParams { sample_period: 0.0, ..base }, "sample_period"),
             (ControllerParams { push: Window { start: 7.0, end: 1.0 }, ..base }, "push_start"),
             (ControllerParams { push: Window { start: 1.0, end: 1.0 }, ..base }, "zero length"),
             (ControllerParams { push_fuzzy: FuzzyGains { k6: 0.3, k7: 0.2, ..base.push_fuzzy }, ..base }, "k6_output_min"),
             (ControllerParams { resist_enabled: true, resist: Window::deg(100.0, 200.0), ..base }, "overlaps"),
-            (ControllerParams { favsf: 0.0, ..base }, "favsf"),
-            (ControllerParams { clutch_threshold: 1.5, ..base }, "clutch_threshold"),
-            (ControllerParams { pulse_width_max: -1.0, ..base }, "pulse_width_max"),
+            (ControllerParams { resist: Window::deg(300.0, 400.0), ..base }, "resist_end"),
+            (ControllerParams { clutch_sets: ClutchSets { knee_right_centre: 2.0 * PI, ..base.clutch_sets }, ..base }, "knee_logic_right_centre"),
         ];
         for (p, name) in cases {
             let e = p.validate().unwrap_err();

@@ -1,7 +1,9 @@
-//! FMI 2.0 Co-Simulation adapter of `fes_controller` (variable names and units of
-//! INTERFACES.md; additions at the end of each group).
+//! FMI 2.0 Co-Simulation adapter of `fes_controller`: every variable declared once (its start
+//! value and range the only ones: [`ControllerParams`]' `Default` and the glue's range checks
+//! come from here); additions at the end of each group.
 
-use crate::controller::{Controller, ControllerParams, Inputs};
+use crate::clutch::{ClutchLogic, RuleTable};
+use crate::controller::{Controller, ControllerParams, Inputs, Law, ReferenceMode};
 use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
@@ -17,10 +19,10 @@ fmi2_export::fmu_variables! {
     parameters -> ControllerParams {
         /// Controller sample period; a communication step runs every tick in it (thesis: 200 Hz)
         0 sample_period: Real = 0.005, unit = "s", min = 1e-4, max = 1.0 => sample_period;
-        /// 1 knee trajectory (chapter 3, inputs right/left_knee_reference), 2 cadence (chapters 4-6)
-        1 reference_mode: Integer = 2, min = 1.0, max = 2.0 => reference_mode;
-        /// 1 PID (eq. 3.1, derivative filter, anti-windup), 2 Mamdani PD-like fuzzy (Tables 3.1/4.4), 3 learned pattern of crank angle and error (pattern_base_k + pattern_gain_k * e, not in the thesis)
-        2 law: Integer = 2, min = 1.0, max = 3.0 => law;
+        /// What the laws track
+        1 reference_mode: ReferenceMode = ReferenceMode::Cadence => reference_mode;
+        /// Control law
+        2 law: Law = Law::Fuzzy => law;
         /// Cadence reference (35 rpm); also the reference of the crank clutch logics
         3 cadence_reference: Real = 35.0 * RPM, unit = "rad/s", tunable, display = "rpm", min = 0.0, max = 100.0 => cadence_reference;
         /// Pulse widths are saturated to [0, pulse_width_max]
@@ -73,8 +75,8 @@ fmi2_export::fmu_variables! {
         27 resist_kd: Real = 1.8, min = 0.0, max = 1e4 => resist_pid.kd;
         /// First-order filter time constant of the error rate (PID derivative and fuzzy change of error); 0 = backward difference
         28 derivative_filter_time: Real = 0.01, unit = "s", min = 0.0, max = 10.0 => derivative_filter_time;
-        /// 0 off, 1 boolean_crank (ch. 3 scenario II, ch. 5), 2 fuzzy_crank (Table 4.5), 3 fuzzy_knee (Table 3.2)
-        29 clutch_logic: Integer = 2, min = 0.0, max = 3.0 => clutch_logic;
+        /// Flywheel clutch logic
+        29 clutch_logic: ClutchLogic = ClutchLogic::FuzzyCrank => clutch_logic;
         /// K5 flywheel angular velocity scaling factor applied before comparison (Table 6.1 0.3201; ch. 5 uses the gear ratio)
         30 favsf: Real = 0.3201, min = 0.01, max = 100.0 => favsf;
         /// K11: the clutch logic acts only from this time after the start (Table 6.1 1.6429)
@@ -95,56 +97,12 @@ fmi2_export::fmu_variables! {
         38 knee_logic_right_centre: Real = 90.0 * DEG, unit = "rad", display = "deg", min = 0.0, max = TAU => clutch_sets.knee_right_centre;
         /// Take the cadence reference from the input cadence_reference_signal instead of the parameter
         39 cadence_reference_from_input: Boolean = false => cadence_reference_from_input;
-        /// Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set): 0 Off as printed, 1 decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)
-        40 clutch_rule_table: Integer = 1, min = 0.0, max = 1.0 => clutch_rule_table;
-        /// law 3: pattern base pulse width at 0 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        41 pattern_base_1: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[0];
-        /// law 3: pattern base pulse width at 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        42 pattern_base_2: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[1];
-        /// law 3: pattern base pulse width at 60 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        43 pattern_base_3: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[2];
-        /// law 3: pattern base pulse width at 90 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        44 pattern_base_4: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[3];
-        /// law 3: pattern base pulse width at 120 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        45 pattern_base_5: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[4];
-        /// law 3: pattern base pulse width at 150 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        46 pattern_base_6: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[5];
-        /// law 3: pattern base pulse width at 180 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        47 pattern_base_7: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[6];
-        /// law 3: pattern base pulse width at 210 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        48 pattern_base_8: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[7];
-        /// law 3: pattern base pulse width at 240 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        49 pattern_base_9: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[8];
-        /// law 3: pattern base pulse width at 270 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        50 pattern_base_10: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[9];
-        /// law 3: pattern base pulse width at 300 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        51 pattern_base_11: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[10];
-        /// law 3: pattern base pulse width at 330 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
-        52 pattern_base_12: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base[11];
-        /// law 3: pattern gain at 0 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        53 pattern_gain_1: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[0];
-        /// law 3: pattern gain at 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        54 pattern_gain_2: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[1];
-        /// law 3: pattern gain at 60 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        55 pattern_gain_3: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[2];
-        /// law 3: pattern gain at 90 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        56 pattern_gain_4: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[3];
-        /// law 3: pattern gain at 120 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        57 pattern_gain_5: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[4];
-        /// law 3: pattern gain at 150 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        58 pattern_gain_6: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[5];
-        /// law 3: pattern gain at 180 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        59 pattern_gain_7: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[6];
-        /// law 3: pattern gain at 210 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        60 pattern_gain_8: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[7];
-        /// law 3: pattern gain at 240 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        61 pattern_gain_9: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[8];
-        /// law 3: pattern gain at 270 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        62 pattern_gain_10: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[9];
-        /// law 3: pattern gain at 300 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        63 pattern_gain_11: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[10];
-        /// law 3: pattern gain at 330 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
-        64 pattern_gain_12: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain[11];
+        /// Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set)
+        40 clutch_rule_table: RuleTable = RuleTable::Principle => clutch_rule_table;
+        /// law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)
+        41 pattern_base[1 2 3 4 5 6 7 8 9 10 11 12]: Real = 0.0, unit = "us", min = -2000.0, max = 2000.0 => pattern.base;
+        /// law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)
+        53 pattern_gain[1 2 3 4 5 6 7 8 9 10 11 12]: Real = 0.0, min = -100.0, max = 100.0 => pattern.gain;
     }
     inputs -> Inputs {
         /// Crank angle (any value; wrapped internally). Right leg's own angle; left = +180 deg
@@ -206,12 +164,6 @@ pub struct ControllerFmu {
     controller: Option<Controller>,
 }
 
-fn read_params(v: &Values) -> Result<ControllerParams, String> {
-    let p = read_parameters(v).map_err(|e| e.join("; "))?;
-    p.validate()?;
-    Ok(p)
-}
-
 fn write_outputs(c: &Controller, v: &mut Values) {
     let o = c.outputs();
     v.set_real(vr::right_pulse_width, o.pulse_width[0]);
@@ -233,16 +185,18 @@ fn write_outputs(c: &Controller, v: &mut Values) {
 impl Model for ControllerFmu {
     const MODEL_IDENTIFIER: &'static str = "fes_controller";
     const GUID: &'static str = "{6f1c2a1e-5b7d-4c1a-9b1e-0fe5b1cec0de}";
+    const DESCRIPTION: &'static str = "FES-cycling stimulation control (PID / fuzzy) and flywheel clutch logic";
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {
         ControllerFmu { controller: None }
     }
 
-    /// Validates the parameters, builds the fuzzy systems and runs tick 0 at `start_time`
-    /// with the inputs' current values.
+    /// Reads the parameters (their declared ranges checked by the glue), builds the
+    /// controller (which checks the rules across them) and runs tick 0 at `start_time` with
+    /// the inputs' current values.
     fn initialize(&mut self, values: &mut Values, start_time: f64, _ctx: &mut Context) -> Result<(), String> {
-        let params = read_params(values)?;
+        let params = read_parameters(values).map_err(|e| e.join("; "))?;
         let inputs = read_inputs(values).map_err(|e| e.join("; "))?;
         let mut c = Controller::new(params, start_time)?;
         c.tick(&inputs);
@@ -272,7 +226,7 @@ impl Model for ControllerFmu {
 
     fn parameters_changed(&mut self, values: &mut Values, _ctx: &mut Context) -> Result<(), String> {
         if let Some(c) = self.controller.as_mut() {
-            c.set_cadence_reference(values.real(vr::cadence_reference))?;
+            c.set_cadence_reference(values.real(vr::cadence_reference));
         }
         Ok(())
     }
@@ -287,19 +241,18 @@ mod tests {
         if let Err(e) = fmi2_export::md::check_variable_table(VARIABLES) {
             panic!("{e:#?}");
         }
-        // Start values agree with ControllerParams::default().
-        let v = Values::from_variables(VARIABLES);
-        let p = read_params(&v).unwrap();
-        let d = ControllerParams::default();
-        assert_eq!(p.sample_period, d.sample_period);
-        assert_eq!(p.push_fuzzy, d.push_fuzzy);
-        assert_eq!(p.resist_fuzzy, d.resist_fuzzy);
-        assert_eq!(p.push_pid, d.push_pid);
-        assert_eq!(p.resist_pid, d.resist_pid);
-        assert_eq!(p.clutch_logic, d.clutch_logic);
-        assert_eq!((p.favsf, p.clutch_activation_time, p.clutch_threshold), (d.favsf, d.clutch_activation_time, d.clutch_threshold));
-        assert!((p.push.start - d.push.start).abs() < 1e-15 && (p.push.end - d.push.end).abs() < 1e-15);
-        assert!((p.clutch_sets.spacing - d.clutch_sets.spacing).abs() < 1e-15);
-        assert!((p.cadence_reference - d.cadence_reference).abs() < 1e-15);
+        // The defaults are the declared start values, the thesis's (Table 6.1, section 3.3.1).
+        let p = ControllerParams::default();
+        assert_eq!(p, read_parameters(&Values::from_variables(VARIABLES)).unwrap());
+        p.validate().unwrap();
+        assert_eq!((p.law, p.reference_mode, p.clutch_logic, p.clutch_rule_table), (Law::Fuzzy, ReferenceMode::Cadence, ClutchLogic::FuzzyCrank, RuleTable::Principle));
+        assert_eq!((p.push_pid.kp, p.push_pid.ki, p.push_pid.kd), (3.6, 0.0, 2.1));
+        assert_eq!((p.resist_pid.kp, p.resist_pid.ki, p.resist_pid.kd), (4.0, 0.0, 1.8));
+        assert_eq!((p.favsf, p.clutch_activation_time, p.clutch_threshold), (0.3201, 1.6429, 0.5));
+        assert_eq!((p.pattern.base, p.pattern.gain), ([0.0; 12], [0.0; 12]));
+        assert_eq!(vr::pattern_base.len() + vr::pattern_gain.len(), 24);
+        assert_eq!((vr::pattern_base[0], vr::pattern_gain[11]), (41, 64));
+        let names: Vec<&str> = VARIABLES.iter().filter(|v| v.name.starts_with("pattern_")).map(|v| v.name).collect();
+        assert_eq!((names.len(), names[0], names[11], names[12], names[23]), (24, "pattern_base_1", "pattern_base_12", "pattern_gain_1", "pattern_gain_12"));
     }
 }

@@ -20,10 +20,6 @@ use std::f64::consts::TAU;
 /// Nodes per curve, equally spaced over one revolution.
 pub const NODES: usize = 12;
 
-/// Limits of the node values (us for the base, us per deg/s or per deg for the gain).
-pub const BASE_LIMIT: f64 = 2000.0;
-pub const GAIN_LIMIT: f64 = 100.0;
-
 /// The two curves of the pattern.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pattern {
@@ -46,18 +42,6 @@ impl Pattern {
     /// and error `e` (deg/s or deg).
     pub fn unsaturated(&self, own: f64, e: f64) -> f64 {
         interpolate(&self.base, own) + interpolate(&self.gain, own) * e
-    }
-
-    pub fn validate(&self) -> Result<(), String> {
-        for (k, (b, g)) in self.base.iter().zip(&self.gain).enumerate() {
-            if !(b.is_finite() && b.abs() <= BASE_LIMIT) {
-                return Err(format!("pattern_base_{} = {b}: must be in [-{BASE_LIMIT}, {BASE_LIMIT}] us", k + 1));
-            }
-            if !(g.is_finite() && g.abs() <= GAIN_LIMIT) {
-                return Err(format!("pattern_gain_{} = {g}: must be in [-{GAIN_LIMIT}, {GAIN_LIMIT}] us per deg/s", k + 1));
-            }
-        }
-        Ok(())
     }
 }
 
@@ -94,15 +78,5 @@ mod tests {
         assert!((p.unsaturated(345.0 * PI / 180.0, 0.0) - 55.0).abs() < 1e-9);
         assert!((p.unsaturated(TAU - 1e-12, 0.0)).abs() < 1e-6);
         assert!((p.unsaturated(0.0, 0.0)).abs() < 1e-12);
-    }
-
-    #[test]
-    fn refuses_values_out_of_range() {
-        let mut p = ramp();
-        p.gain[4] = 1e3;
-        assert!(p.validate().unwrap_err().contains("pattern_gain_5"));
-        p.gain[4] = 0.0;
-        p.base[0] = f64::NAN;
-        assert!(p.validate().unwrap_err().contains("pattern_base_1"));
     }
 }

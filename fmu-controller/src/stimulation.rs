@@ -91,24 +91,9 @@ pub struct FuzzyGains {
 }
 
 impl FuzzyGains {
-    /// Thesis Table 6.1 (the MOGA solution the thesis selected and ran for 1200 s).
-    pub const TABLE_6_1: FuzzyGains =
-        FuzzyGains { k1: 0.0139, k2: 0.0166, k3: 246.2690, k4: 212.0339, k6: -0.6684, k7: 0.6917 };
-
+    /// K6 <= K7 (each gain's own range is declared in [`crate::fmu`] and checked by the FMI
+    /// glue). `prefix` is the parameters' name prefix.
     pub fn validate(&self, prefix: &str) -> Result<(), String> {
-        let chk = |name: &str, v: f64, ok: bool, range: &str| -> Result<(), String> {
-            if ok && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{prefix}{name} = {v} is invalid: must be {range}"))
-            }
-        };
-        chk("k1_error_gain", self.k1, self.k1 >= 0.0, ">= 0")?;
-        chk("k2_change_gain", self.k2, self.k2 >= 0.0, ">= 0")?;
-        chk("k3_output_gain", self.k3, self.k3 >= 0.0, ">= 0 us")?;
-        chk("k4_reference_pulse_width", self.k4, self.k4 >= 0.0, ">= 0 us")?;
-        chk("k6_output_min", self.k6, (-1.0..=1.0).contains(&self.k6), "in [-1, 1]")?;
-        chk("k7_output_max", self.k7, (-1.0..=1.0).contains(&self.k7), "in [-1, 1]")?;
         if self.k6 > self.k7 {
             return Err(format!(
                 "{prefix}k6_output_min = {} is greater than {prefix}k7_output_max = {}: K6 must be <= K7",
@@ -154,28 +139,13 @@ impl ErrorRate {
 }
 
 /// PID gains (eq. 3.1): us per degree, us per degree-second, us per deg/s (knee mode);
-/// per deg/s, per deg, per deg/s^2 (cadence mode).
+/// per deg/s, per deg, per deg/s^2 (cadence mode). The defaults (PID1/PID4 for push,
+/// PID2/PID3 for resist, section 3.3.1) are declared in [`crate::fmu`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PidGains {
     pub kp: f64,
     pub ki: f64,
     pub kd: f64,
-}
-
-impl PidGains {
-    /// PID1 and PID4 of section 3.3.1 (read as the push controllers, see `ControllerParams`).
-    pub const PID_1_4: PidGains = PidGains { kp: 3.6, ki: 0.0, kd: 2.1 };
-    /// PID2 and PID3 of section 3.3.1 (read as the resist controllers).
-    pub const PID_2_3: PidGains = PidGains { kp: 4.0, ki: 0.0, kd: 1.8 };
-
-    pub fn validate(&self, prefix: &str) -> Result<(), String> {
-        for (n, v) in [("kp", self.kp), ("ki", self.ki), ("kd", self.kd)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{prefix}{n} = {v} is invalid: must be >= 0"));
-            }
-        }
-        Ok(())
-    }
 }
 
 /// PID with the integral of eq. 3.1 kept by forward Euler and conditional integration as
@@ -331,7 +301,8 @@ mod tests {
     #[test]
     fn fuzzy_gains_law_and_validation() {
         let flc = pd_fuzzy_system(&TABLE_4_4);
-        let g = FuzzyGains::TABLE_6_1;
+        let g = crate::controller::ControllerParams::default().push_fuzzy; // Table 6.1
+        assert_eq!((g.k1, g.k2, g.k3, g.k4, g.k6, g.k7), (0.0139, 0.0166, 246.2690, 212.0339, -0.6684, 0.6917));
         g.validate("").unwrap();
         assert_abs_diff_eq!(g.apply(&flc, 0.0, 0.0), g.k4, epsilon = 1e-9);
         // Huge errors: output clamps at K4 + K3*K7 and K4 + K3*K6.

@@ -42,6 +42,12 @@ fn default_initialisation_writes_outputs() {
 #[test]
 fn invalid_parameters_fail_initialisation_naming_them() {
     expect_init_failure(&[vr::sample_period], &[-0.005], "sample_period");
+    expect_init_failure(&[vr::sample_period], &[0.0], "sample_period");
+    expect_init_failure(&[vr::favsf], &[0.0], "favsf");
+    expect_init_failure(&[vr::clutch_threshold], &[1.5], "clutch_threshold");
+    expect_init_failure(&[vr::pulse_width_max], &[-1.0], "pulse_width_max");
+    expect_init_failure(&[vr::pattern_gain[4]], &[1e3], "pattern_gain_5 = 1000 is invalid: allowed range [-100, 100]");
+    expect_init_failure(&[vr::pattern_base[0]], &[3000.0], "pattern_base_1 = 3000 us is invalid: allowed range [-2000, 2000] us");
     expect_init_failure(&[vr::push_start], &[-0.1], "push_start");
     expect_init_failure(&[vr::push_end], &[2.0 * PI], "push_end");
     expect_init_failure(&[vr::push_start, vr::push_end], &[1.0, 1.0], "zero length");
@@ -60,7 +66,25 @@ fn invalid_parameters_fail_initialisation_naming_them() {
         i.set_integer(&[vr::clutch_logic], &[7]);
     });
     assert_eq!(s, Status::Error);
-    assert!(last_log(&inst).contains("clutch_logic"));
+    assert!(last_log(&inst).contains("clutch_logic = 7 is invalid: allowed range [0, 3]"), "{}", last_log(&inst));
+    let (inst, _) = ready(|i| assert_eq!(i.set_real(&[vr::pattern_base[0]], &[f64::NAN]), Status::Error));
+    assert!(last_log(&inst).contains("value NaN for 'pattern_base_1' (vr 41) is not a finite number"), "{}", last_log(&inst));
+}
+
+#[test]
+fn mode_parameters_list_their_items_and_bind_by_value() {
+    use fmi2_export::Modes;
+    use fmu_controller::controller::Law;
+    let law = fmi2_export::by_name(fmu_controller::fmu::VARIABLES, "law").unwrap();
+    assert_eq!((law.min, law.max), (1.0, 3.0));
+    assert_eq!(law.items.iter().map(|i| (i.name, i.value)).collect::<Vec<_>>(), [("pid", 1), ("mamdani", 2), ("pattern", 3)]);
+    assert!(law.description.starts_with("Control law: 1 pid (PID, eq. 3.1"), "{}", law.description);
+    assert_eq!(Law::Pattern.name(), "pattern");
+    let (mut inst, s) = ready(|i| assert_eq!(i.set_integer(&[vr::law], &[1]), Status::Ok));
+    assert_eq!(s, Status::Ok, "{}", last_log(&inst));
+    let mut out = [0.0; 1];
+    inst.get_real(&[vr::right_pulse_width], &mut out);
+    assert!(out[0] > 0.0);
 }
 
 #[test]

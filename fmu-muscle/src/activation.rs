@@ -37,19 +37,9 @@ pub struct ActivationParams {
 }
 
 impl Default for ActivationParams {
+    /// The declared start values ([`crate::fmu`], Table 4.3 with the corrections above).
     fn default() -> Self {
-        ActivationParams {
-            d_thr: 122.0,
-            d_sat: 487.0,
-            k_thr: 0.1,
-            k_sat: 0.1,
-            alpha: 0.1,
-            fit_min: 0.0,
-            t_fat: 18.0,
-            t_rec: 30.0,
-            beta: 0.6,
-            t_del: 0.025,
-        }
+        crate::fmu::MuscleParameters::default().riener.activation
     }
 }
 
@@ -74,9 +64,10 @@ pub(crate) fn all_valid(errors: Vec<String>) -> Result<(), String> {
 pub const MIN_DELAY: f64 = 1e-3;
 
 impl ActivationParams {
-    /// Every violated range, named (`prefix` is prepended to parameter names).
+    /// Every violated rule across parameters or values, named: `d_sat > d_thr`, and a delay
+    /// that is 0 or at least [`MIN_DELAY`] (each parameter's own range is declared in
+    /// [`crate::fmu`] and checked by the FMI glue).
     pub fn check_into(&self, errors: &mut Vec<String>) {
-        check(errors, self.d_thr >= 0.0, "d_thr", self.d_thr, ">= 0 us");
         check(
             errors,
             self.d_sat > self.d_thr,
@@ -84,13 +75,6 @@ impl ActivationParams {
             self.d_sat,
             &format!("> d_thr = {} us", self.d_thr),
         );
-        check(errors, self.k_thr > 0.0, "k_thr", self.k_thr, "> 0 1/us");
-        check(errors, self.k_sat > 0.0, "k_sat", self.k_sat, "> 0 1/us");
-        check(errors, self.alpha > 0.0, "alpha", self.alpha, "> 0 s");
-        check(errors, (0.0..1.0).contains(&self.fit_min), "fit_min", self.fit_min, "in [0, 1)");
-        check(errors, self.t_fat > 0.0, "t_fat", self.t_fat, "> 0 s");
-        check(errors, self.t_rec > 0.0, "t_rec", self.t_rec, "> 0 s");
-        check(errors, (0.0..=1.0).contains(&self.beta), "beta", self.beta, "in [0, 1]");
         check(
             errors,
             self.t_del == 0.0 || (MIN_DELAY..=1.0).contains(&self.t_del),
@@ -100,7 +84,7 @@ impl ActivationParams {
         );
     }
 
-    /// `Err` names every parameter out of range, its value and the allowed range.
+    /// `Err` names every violated rule, the value and what it must be.
     pub fn validate(&self) -> Result<(), String> {
         let mut e = Vec::new();
         self.check_into(&mut e);

@@ -2,10 +2,10 @@
 //! force-length (eq. 4.7), force-velocity (eq. 4.9) and
 //! `F = F_max * a_fat * f_fl * f_fv`.
 
-use crate::activation::check;
 use serde::{Deserialize, Serialize};
 
-/// Per-muscle parameters of the Riener model (thesis Table 4.3).
+/// Per-muscle parameters of the Riener model (thesis Table 4.3; their ranges are declared in
+/// [`crate::fmu`] and checked by the FMI glue).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MuscleParams {
     /// Calcium time constant `tau_ca` (s), eq. 4.3: RF 0.03, VS 0.04.
@@ -25,27 +25,13 @@ pub struct MuscleParams {
 }
 
 impl MuscleParams {
+    /// Rectus femoris: the declared start values ([`crate::fmu`], Table 4.3).
     pub fn rectus_femoris() -> Self {
-        MuscleParams { tau_ca: 0.03, l_opt: 0.086, epsilon: 0.4, c: 0.11, v_max: 0.51, f_max: 450.0 }
+        crate::fmu::MuscleParameters::default().riener.rf
     }
+    /// Vasti: the declared start values ([`crate::fmu`], Table 4.3).
     pub fn vasti() -> Self {
-        MuscleParams { tau_ca: 0.04, l_opt: 0.086, epsilon: 0.45, c: 0.04, v_max: 0.48, f_max: 2340.0 }
-    }
-
-    /// Push every violated range; parameter names get `prefix` (`rf_`, `vs_`).
-    pub fn check_into(&self, prefix: &str, e: &mut Vec<String>) {
-        check(e, self.tau_ca > 0.0, &format!("{prefix}tau_ca"), self.tau_ca, "> 0 s");
-        check(e, self.l_opt > 0.0, &format!("{prefix}l_opt"), self.l_opt, "> 0 m");
-        check(e, self.epsilon > 0.0, &format!("{prefix}epsilon"), self.epsilon, "> 0");
-        check(e, self.c >= 0.0, &format!("{prefix}c"), self.c, ">= 0 m");
-        check(e, self.v_max > 0.0, &format!("{prefix}v_max"), self.v_max, "> 0 m/s");
-        check(e, self.f_max > 0.0, &format!("{prefix}f_max"), self.f_max, "> 0 N");
-    }
-
-    pub fn validate(&self, prefix: &str) -> Result<(), String> {
-        let mut e = Vec::new();
-        self.check_into(prefix, &mut e);
-        crate::activation::all_valid(e)
+        crate::fmu::MuscleParameters::default().riener.vs
     }
 }
 
@@ -101,13 +87,5 @@ mod tests {
         let l: f64 = 0.086 * 1.2;
         assert!((force_length(l, 0.086, 0.4) - (-(0.2f64 / 0.4).powi(2)).exp()).abs() < 1e-14);
         assert!((force_length(0.086 * 0.8, 0.086, 0.45) - (-(0.2f64 / 0.45).powi(2)).exp()).abs() < 1e-14);
-    }
-
-    #[test]
-    fn validate_names_parameter() {
-        let mut p = MuscleParams::vasti();
-        p.f_max = 0.0;
-        let e = p.validate("vs_").unwrap_err();
-        assert!(e.contains("vs_f_max") && e.contains("= 0"), "{e}");
     }
 }

@@ -10,10 +10,10 @@
 //! `L_CE(OPT)` of Table 4.2; `A` is the fatigued activation `a_fat` (eq. 4.6) that scales the
 //! force; `F_ISO` (eq. 4.26) is clamped at 0 beyond `L_CE(OPT) (1 + width)`.
 
-use crate::activation::check;
 use serde::{Deserialize, Serialize};
 
-/// Energy-model parameters of one muscle (thesis Table 4.2).
+/// Energy-model parameters of one muscle (thesis Table 4.2; their ranges are declared in
+/// [`crate::fmu`] and checked by the FMI glue).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EnergyParams {
     /// Fast-twitch fibre percentage `%FT`: RF 65, VS 50.
@@ -32,32 +32,13 @@ pub struct EnergyParams {
 }
 
 impl EnergyParams {
+    /// Rectus femoris: the declared start values ([`crate::fmu`], Table 4.2).
     pub fn rectus_femoris() -> Self {
-        EnergyParams { fast_twitch_percent: 65.0, a_rel: 0.36, b_rel: 4.32, width: 1.443, l_ce_opt: 0.084, mass: 0.0995 }
+        crate::fmu::MuscleParameters::default().riener.rf_energy
     }
+    /// Vasti: the declared start values ([`crate::fmu`], Table 4.2).
     pub fn vasti() -> Self {
-        EnergyParams { fast_twitch_percent: 50.0, a_rel: 0.3, b_rel: 3.6, width: 0.627, l_ce_opt: 0.087, mass: 0.1688 }
-    }
-
-    pub fn check_into(&self, prefix: &str, e: &mut Vec<String>) {
-        check(
-            e,
-            (0.0..=100.0).contains(&self.fast_twitch_percent),
-            &format!("{prefix}fast_twitch_percent"),
-            self.fast_twitch_percent,
-            "in [0, 100]",
-        );
-        check(e, self.a_rel > 0.0, &format!("{prefix}a_rel"), self.a_rel, "> 0");
-        check(e, self.b_rel > 0.0, &format!("{prefix}b_rel"), self.b_rel, "> 0 1/s");
-        check(e, self.width > 0.0, &format!("{prefix}width"), self.width, "> 0");
-        check(e, self.l_ce_opt > 0.0, &format!("{prefix}l_ce_opt"), self.l_ce_opt, "> 0 m");
-        check(e, self.mass > 0.0, &format!("{prefix}mass"), self.mass, "> 0 kg");
-    }
-
-    pub fn validate(&self, prefix: &str) -> Result<(), String> {
-        let mut e = Vec::new();
-        self.check_into(prefix, &mut e);
-        crate::activation::all_valid(e)
+        crate::fmu::MuscleParameters::default().riener.vs_energy
     }
 
     /// Activation-maintenance heat rate `h_AM = 1.28 %FT + 25` (W/kg), eq. 4.17.

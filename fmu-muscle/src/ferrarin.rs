@@ -3,7 +3,6 @@
 //! `H(s) = G / (1 + s tau)`, i.e. `tau dT/dt + T = G d`, with `G = 0.04 N m/us` (at 33 Hz)
 //! and `tau = 0.45 s`. No hip torque, no fatigue.
 
-use crate::activation::check;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -15,20 +14,9 @@ pub struct FerrarinParams {
 }
 
 impl Default for FerrarinParams {
+    /// The declared start values ([`crate::fmu`]; ranges checked by the FMI glue).
     fn default() -> Self {
-        FerrarinParams { gain: 0.04, time_constant: 0.45 }
-    }
-}
-
-impl FerrarinParams {
-    pub fn check_into(&self, e: &mut Vec<String>) {
-        check(e, self.gain >= 0.0, "ferrarin_gain", self.gain, ">= 0 N.m/us");
-        check(e, self.time_constant > 0.0, "ferrarin_time_constant", self.time_constant, "> 0 s");
-    }
-    pub fn validate(&self) -> Result<(), String> {
-        let mut e = Vec::new();
-        self.check_into(&mut e);
-        crate::activation::all_valid(e)
+        crate::fmu::MuscleParameters::default().ferrarin
     }
 }
 

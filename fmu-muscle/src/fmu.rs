@@ -4,9 +4,9 @@
 //! (`vr::<name>`), its row of the variable table and, for parameters and inputs, the field of
 //! [`MuscleParameters`] or [`MuscleInputs`] it is read into.
 //!
-//! Variable names and units follow INTERFACES.md; added variables: `max_internal_step`
-//! (parameter), `rf_velocity`, `vs_velocity`, `rf_metabolic_power`, `vs_metabolic_power`,
-//! `rf_metabolic_energy`, `vs_metabolic_energy` (outputs).
+//! The start values and ranges are written there only: [`MuscleParameters`]' `Default` (and
+//! through it the physics structs' defaults) and the glue's range checks come from them, and
+//! the physics modules check only rules across parameters (`d_sat > d_thr`, the delay).
 //!
 //! Inputs are held over each communication step (zero-order hold). The pulse width is
 //! saturated to [0, `pulse_width_max`] (each kind of clamp warns once per instance, the call
@@ -17,15 +17,15 @@
 
 use crate::ferrarin::{Ferrarin, FerrarinParams};
 use crate::force_drop::{ForceDrop, ForceDropCoefficients, StimulusCount};
-use crate::geometry::{HipMomentArm, Joints};
+use crate::geometry::{HipMomentArm, Joints, KneeMomentArm};
 use crate::quadriceps::{Quadriceps, RienerParams};
-use fmi2_export::{Bind, Context, Model, Values, Variable};
+use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
 
 fmi2_export::fmu_variables! {
-    parameters -> MuscleParameters {
-        /// Muscle model: 1 ferrarin (first-order lag, thesis ch. 2.6.1), 2 riener (rectus femoris + vasti, thesis ch. 4.2-4.4)
-        0 model: Integer = 2, min = 1.0, max = 2.0 => model;
+    parameters -> MuscleParameters = MuscleParameters::base {
+        /// Muscle model
+        0 model: MuscleModel = MuscleModel::Riener => model;
         /// Stimulation frequency f (eqs. 4.2, 4.5; (0, 100] Hz)
         1 frequency: Real = 33.0, unit = "Hz", min = 1.0, max = 100.0 => riener.frequency;
         /// Largest pulse width the stimulator delivers; larger inputs are clamped (one-time warning)
@@ -78,8 +78,8 @@ fmi2_export::fmu_variables! {
         25 vs_v_max: Real = 0.48, unit = "m/s", min = 0.01, max = 10.0 => riener.vs.v_max;
         /// Vasti maximum isometric force (Table 4.3)
         26 vs_f_max: Real = 2340.0, unit = "N", min = 1.0, max = 1e4 => riener.vs.f_max;
-        /// Rectus femoris hip moment arm: 0 constant rf_hip_moment_arm (default; the printed eq. 4.11 gives > 0.3 m at 1 rad), 1 printed polynomial of eq. 4.11
-        27 rf_hip_moment_arm_model: Integer = 0, min = 0.0, max = 1.0 => rf_hip_moment_arm_model;
+        /// Rectus femoris hip moment arm
+        27 rf_hip_moment_arm_model: HipMomentArmModel = HipMomentArmModel::Constant => rf_hip_moment_arm_model;
         /// Constant rectus femoris hip flexion moment arm (replaces the unusable printed eq. 4.11, SPEC 5)
         28 rf_hip_moment_arm: Real = 0.045, unit = "m", min = 0.0, max = 0.2 => rf_hip_moment_arm;
         /// Rectus femoris fast-twitch fibre percentage (Umberger, Table 4.2)
@@ -128,8 +128,8 @@ fmi2_export::fmu_variables! {
         50 fd_p12: Real = 1.291e-8, min = -1e3, max = 1e3 => force_drop.p12;
         /// Upper bound of the internal integration step (the step is t_del / ceil(t_del / max_internal_step))
         51 max_internal_step: Real = 0.001, unit = "s", min = 1e-5, max = 0.01 => riener.max_internal_step;
-        /// What one stimulus (X of eq. 2.6) is: 0 a burst of consecutive steps with a pulse, 1 a stimulation phase (input stimulation_phase != 0) with a pulse
-        52 stimulus_count_mode: Integer = 0, min = 0.0, max = 1.0 => stimulus_count;
+        /// What one stimulus (X of eq. 2.6) is
+        52 stimulus_count_mode: StimulusCount = StimulusCount::Bursts => stimulus_count;
     }
     inputs -> MuscleInputs {
         /// Stimulation pulse width (clamped to [0, pulse_width_max])
@@ -195,46 +195,31 @@ fmi2_export::fmu_variables! {
     }
 }
 
-/// Which muscle model drives the outputs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum MuscleModel {
-    Ferrarin,
-    #[default]
-    Riener,
-}
-
-impl Bind<i32> for MuscleModel {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            1 => Ok(MuscleModel::Ferrarin),
-            2 => Ok(MuscleModel::Riener),
-            _ => Err("must be 1 (ferrarin) or 2 (riener)".into()),
-        }
+fmi2_export::modes! {
+    /// Which muscle model drives the outputs.
+    #[derive(Serialize, Deserialize)]
+    pub enum MuscleModel {
+        /// first-order lag, thesis ch. 2.6.1
+        Ferrarin = 1 => "ferrarin",
+        /// rectus femoris + vasti, thesis ch. 4.2-4.4
+        Riener = 2 => "riener",
     }
 }
 
-/// `rf_hip_moment_arm_model` values.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum HipMomentArmModel {
-    /// The constant `rf_hip_moment_arm` (default).
-    #[default]
-    Constant,
-    /// The printed polynomial of eq. 4.11.
-    PrintedPolynomial,
-}
-
-impl Bind<i32> for HipMomentArmModel {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            0 => Ok(HipMomentArmModel::Constant),
-            1 => Ok(HipMomentArmModel::PrintedPolynomial),
-            _ => Err("must be 0 (constant) or 1 (printed polynomial)".into()),
-        }
+fmi2_export::modes! {
+    /// `rf_hip_moment_arm_model` values.
+    #[derive(Serialize, Deserialize)]
+    pub enum HipMomentArmModel {
+        /// the constant rf_hip_moment_arm (the printed eq. 4.11 gives > 0.3 m at 1 rad)
+        Constant = 0 => "constant",
+        /// the printed polynomial of eq. 4.11
+        PrintedPolynomial = 1 => "printed_polynomial",
     }
 }
 
-/// Every parameter of `fes_muscle` as the FMU reads it (before validation).
-#[derive(Clone, Debug, Default)]
+/// Every parameter of `fes_muscle` as the FMU reads it (before validation). `Default` = the
+/// start values declared above.
+#[derive(Clone, Debug, Deserialize)]
 pub struct MuscleParameters {
     pub model: MuscleModel,
     pub pulse_width_max: f64,
@@ -248,6 +233,21 @@ pub struct MuscleParameters {
 }
 
 impl MuscleParameters {
+    /// What the declared start values are bound onto: blank, with the fields that are not
+    /// FMU parameters, the knee moment arms of eqs. 4.12-4.13 ([`KneeMomentArm`]); `rf_hip`
+    /// follows from two parameters ([`Self::riener_params`]).
+    fn base() -> Self {
+        let mut p: Self = fmi2_export::blank::blank().unwrap_or_else(|e| panic!("{e}"));
+        p.riener.rf_knee = KneeMomentArm::RECTUS_FEMORIS;
+        p.riener.vs_knee = KneeMomentArm::VASTI;
+        p
+    }
+
+    /// The Riener model's parameters, with the hip moment arm the `rf_hip_*` parameters select.
+    pub fn riener_params(&self) -> RienerParams {
+        RienerParams { rf_hip: self.rf_hip(), ..self.riener }
+    }
+
     /// The rectus femoris hip moment arm the two `rf_hip_*` parameters select.
     pub fn rf_hip(&self) -> HipMomentArm {
         match self.rf_hip_moment_arm_model {
@@ -380,15 +380,17 @@ impl MuscleFmu {
 impl Model for MuscleFmu {
     const MODEL_IDENTIFIER: &'static str = "fes_muscle";
     const GUID: &'static str = "{6f1c2a1e-5b7d-4c1a-9b1e-0fe5b1ce3a5c}";
+    const DESCRIPTION: &'static str = "Stimulated quadriceps of one leg (Ferrarin or Riener model), metabolic energy, force-drop indicator";
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {
+        let p = MuscleParameters::default();
         MuscleFmu {
-            model: MuscleModel::Riener,
-            pulse_width_max: 500.0,
-            ferrarin: Ferrarin::new(FerrarinParams::default()),
-            quad: Quadriceps::new(RienerParams::default()).expect("default parameters are valid"),
-            force_drop: ForceDrop::new(ForceDropCoefficients::default()),
+            model: p.model,
+            pulse_width_max: p.pulse_width_max,
+            ferrarin: Ferrarin::new(p.ferrarin),
+            quad: Quadriceps::new(p.riener_params()).expect("default parameters are valid"),
+            force_drop: ForceDrop::new(p.force_drop),
             applied_pulse_width: 0.0,
             warned_negative: false,
             warned_above_max: false,
@@ -401,9 +403,7 @@ impl Model for MuscleFmu {
             Err(e) => (None, e),
         };
         if let Some(p) = &p {
-            crate::activation::check(&mut errors, p.pulse_width_max > 0.0, "pulse_width_max", p.pulse_width_max, "> 0 us");
-            p.ferrarin.check_into(&mut errors);
-            RienerParams { rf_hip: p.rf_hip(), ..p.riener }.check_into(&mut errors);
+            p.riener_params().check_into(&mut errors);
         }
         let Some(p) = p.filter(|_| errors.is_empty()) else {
             return Err(format!("invalid parameters: {}", errors.join("; ")));
@@ -411,7 +411,7 @@ impl Model for MuscleFmu {
         self.model = p.model;
         self.pulse_width_max = p.pulse_width_max;
         self.ferrarin = Ferrarin::new(p.ferrarin);
-        self.quad = Quadriceps::new(RienerParams { rf_hip: p.rf_hip(), ..p.riener })?;
+        self.quad = Quadriceps::new(p.riener_params())?;
         self.force_drop = ForceDrop::new(p.force_drop).with_mode(p.stimulus_count);
         self.warned_negative = false;
         self.warned_above_max = false;

@@ -36,19 +36,9 @@ pub struct ForceDropCoefficients {
 }
 
 impl Default for ForceDropCoefficients {
-    /// Thesis Table 2.5.
+    /// Thesis Table 2.5: the declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        ForceDropCoefficients {
-            p00: 0.01435,
-            p10: -0.02739,
-            p01: -0.0004771,
-            p20: 0.0004631,
-            p11: 2.976e-6,
-            p02: 1.176e-6,
-            p30: -3.052e-6,
-            p21: -2.456e-8,
-            p12: 1.291e-8,
-        }
+        crate::fmu::MuscleParameters::default().force_drop
     }
 }
 
@@ -68,21 +58,15 @@ impl ForceDropCoefficients {
     }
 }
 
-/// What counts as one stimulus (X of eq. 2.6); see the module docs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum StimulusCount {
-    #[default]
-    Bursts,
-    PhaseEntries,
-}
-
-impl fmi2_export::Bind<i32> for StimulusCount {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            0 => Ok(StimulusCount::Bursts),
-            1 => Ok(StimulusCount::PhaseEntries),
-            _ => Err("allowed 0 (bursts of pulses), 1 (stimulation phase entries)".into()),
-        }
+fmi2_export::modes! {
+    /// What counts as one stimulus (X of eq. 2.6); see the module docs.
+    #[derive(Default, Serialize, Deserialize)]
+    pub enum StimulusCount {
+        /// a burst of consecutive steps with a pulse
+        #[default]
+        Bursts = 0 => "burst",
+        /// a stimulation phase (input stimulation_phase != 0) with a pulse
+        PhaseEntries = 1 => "phase",
     }
 }
 

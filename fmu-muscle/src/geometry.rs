@@ -109,8 +109,9 @@ pub enum HipMomentArm {
 }
 
 impl Default for HipMomentArm {
+    /// The one the declared start values select ([`crate::fmu`]).
     fn default() -> Self {
-        HipMomentArm::Constant(0.045)
+        crate::fmu::MuscleParameters::default().rf_hip()
     }
 }
 

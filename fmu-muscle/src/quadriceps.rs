@@ -16,7 +16,7 @@
 //! calcium activation at the piece's start, middle and end, and the metabolic energy by the
 //! trapezoidal rule.
 
-use crate::activation::{check, fatigue_lambda, fitness_rate, frequency_factor, ActivationParams, Calcium, Recruitment};
+use crate::activation::{fatigue_lambda, fitness_rate, frequency_factor, ActivationParams, Calcium, Recruitment};
 use crate::contraction::{force_length, force_velocity, MuscleParams};
 use crate::delay::DelayLine;
 use crate::energy::{metabolic_power, EnergyParams, MuscleWork};
@@ -45,42 +45,17 @@ pub struct RienerParams {
 }
 
 impl Default for RienerParams {
+    /// The declared start values ([`crate::fmu`]) with the hip moment arm they select.
     fn default() -> Self {
-        RienerParams {
-            activation: ActivationParams::default(),
-            frequency: 33.0,
-            rf: MuscleParams::rectus_femoris(),
-            vs: MuscleParams::vasti(),
-            rf_knee: KneeMomentArm::RECTUS_FEMORIS,
-            vs_knee: KneeMomentArm::VASTI,
-            rf_hip: HipMomentArm::default(),
-            rf_energy: EnergyParams::rectus_femoris(),
-            vs_energy: EnergyParams::vasti(),
-            aerobic_factor: 1.5,
-            max_internal_step: 1e-3,
-        }
+        crate::fmu::MuscleParameters::default().riener_params()
     }
 }
 
 impl RienerParams {
+    /// The rules across parameters ([`ActivationParams::check_into`]); each parameter's own
+    /// range is declared in [`crate::fmu`] and checked by the FMI glue.
     pub fn check_into(&self, e: &mut Vec<String>) {
         self.activation.check_into(e);
-        check(e, self.frequency > 0.0 && self.frequency <= 100.0, "frequency", self.frequency, "in (0, 100] Hz (eq. 4.5)");
-        self.rf.check_into("rf_", e);
-        self.vs.check_into("vs_", e);
-        if let HipMomentArm::Constant(r) = self.rf_hip {
-            check(e, r >= 0.0, "rf_hip_moment_arm", r, ">= 0 m (rectus femoris flexes the hip)");
-        }
-        self.rf_energy.check_into("rf_", e);
-        self.vs_energy.check_into("vs_", e);
-        check(e, self.aerobic_factor > 0.0, "aerobic_factor", self.aerobic_factor, "> 0");
-        check(
-            e,
-            self.max_internal_step > 0.0 && self.max_internal_step <= 0.01,
-            "max_internal_step",
-            self.max_internal_step,
-            "in (0, 0.01] s",
-        );
     }
 
     pub fn validate(&self) -> Result<(), String> {
@@ -492,13 +467,13 @@ mod tests {
 
     #[test]
     fn invalid_parameters_are_named() {
+        // Single-parameter ranges (vs_f_max, t_fat, ...) are declared and checked by the FMI
+        // glue: tests/fmu.rs.
         let mut p = RienerParams::default();
-        p.vs.f_max = -1.0;
         p.activation.d_sat = 100.0;
-        p.activation.t_fat = 0.0;
+        p.activation.t_del = 1e-4;
         let e = Quadriceps::new(p).unwrap_err();
-        assert!(e.contains("vs_f_max = -1"), "{e}");
         assert!(e.contains("d_sat = 100") && e.contains("d_thr"), "{e}");
-        assert!(e.contains("t_fat = 0"), "{e}");
+        assert!(e.contains("t_del = 0.0001"), "{e}");
     }
 }

@@ -141,6 +141,15 @@ fn invalid_parameters_fail_initialisation_naming_them() {
     assert!(e.contains("rf_f_max = 0"), "{e}");
     let e = init_error(&[(vr::vs_f_max, -5.0)], &[]);
     assert!(e.contains("vs_f_max = -5"), "{e}");
+    // Moved from the physics modules' checks (now the declared ranges the glue checks).
+    let e = init_error(&[(vr::vs_f_max, 0.0)], &[]);
+    assert!(e.contains("vs_f_max = 0"), "{e}");
+    let e = init_error(&[(vr::vs_f_max, -1.0), (vr::t_fat, 0.0), (vr::d_sat, 100.0)], &[]);
+    assert!(e.contains("vs_f_max = -1") && e.contains("t_fat = 0"), "{e}");
+    let e = init_error(&[(vr::t_del, 1e-4)], &[]);
+    assert!(e.contains("t_del = 0.0001"), "{e}");
+    let e = init_error(&[], &[(vr::stimulus_count_mode, 2)]);
+    assert!(e.contains("stimulus_count_mode = 2"), "{e}");
     let e = init_error(&[(vr::d_sat, 100.0)], &[]);
     assert!(e.contains("d_sat = 100") && e.contains("d_thr = 122"), "{e}");
     let e = init_error(&[(vr::d_sat, 122.0)], &[]);

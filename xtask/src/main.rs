@@ -99,19 +99,13 @@ pub fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
 }
 
-/// The three FMUs: model identifier and a one-line description for the modelDescription.
-pub const FMUS: &[(&str, &str)] = &[
-    ("fes_bike", "Seated humanoid legs, crank, flywheel, gear and clutch of an FES-cycling ergometer"),
-    ("fes_muscle", "Stimulated quadriceps of one leg (Ferrarin or Riener model), metabolic energy, force-drop indicator"),
-    ("fes_controller", "FES-cycling stimulation control (PID / fuzzy) and flywheel clutch logic"),
-];
+/// The three FMUs, by model identifier (also their crates' library names). Each model's
+/// one-line modelDescription `description` is its `Model::DESCRIPTION`.
+pub const FMUS: &[&str] = &["fes_bike", "fes_muscle", "fes_controller"];
 
 /// Test FMUs (built with the same glue, packaged into `target/fmu-test` by `cargo xtask
 /// test`): `tests/<id with dashes>/modelDescription.xml`.
-pub const TEST_FMUS: &[(&str, &str)] = &[(
-    "feature_probe",
-    "Test FMU: an enumeration, String variables, a declared type with a unit, states with settable start values, discrete inputs and a termination request",
-)];
+pub const TEST_FMUS: &[&str] = &["feature_probe"];
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -233,21 +227,15 @@ fn digests() -> Result<(), String> {
     Ok(())
 }
 
-fn description(model: &str) -> Result<&'static str, String> {
-    FMUS.iter()
-        .chain(TEST_FMUS)
-        .find(|(id, _)| *id == model)
-        .map(|(_, d)| *d)
-        .ok_or_else(|| format!("unknown model '{model}' (known: fes_bike, fes_muscle, fes_controller, feature_probe)"))
-}
-
+/// `cargo xtask md-draft <model>`: the modelDescription drafted from the model's Rust
+/// declarations (`fmi2_export::md::draft`).
 fn md_draft(model: &str) -> Result<String, String> {
-    use fmi2_export::md::draft_xml;
-    let d = description(model)?;
+    use fmi2_export::md::draft;
     Ok(match model {
-        "fes_bike" => draft_xml::<fmu_bike::fmu::BikeFmu>(d),
-        "fes_muscle" => draft_xml::<fmu_muscle::fmu::MuscleFmu>(d),
-        "feature_probe" => draft_xml::<feature_probe::FeatureProbe>(d),
-        _ => draft_xml::<fmu_controller::fmu::ControllerFmu>(d),
+        "fes_bike" => draft::<fmu_bike::fmu::BikeFmu>(),
+        "fes_muscle" => draft::<fmu_muscle::fmu::MuscleFmu>(),
+        "fes_controller" => draft::<fmu_controller::fmu::ControllerFmu>(),
+        "feature_probe" => draft::<feature_probe::FeatureProbe>(),
+        _ => return Err(format!("unknown model '{model}' (known: {})", FMUS.iter().chain(TEST_FMUS).copied().collect::<Vec<_>>().join(", "))),
     })
 }

@@ -28,11 +28,11 @@ pub fn package_with_tests(out: &Path, test_out: &Path) -> Result<Vec<PathBuf>, S
     package_sets(&[(FMUS, out), (TEST_FMUS, test_out)])
 }
 
-fn package_sets(sets: &[(&[(&str, &str)], &Path)]) -> Result<Vec<PathBuf>, String> {
+fn package_sets(sets: &[(&[&str], &Path)]) -> Result<Vec<PathBuf>, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root()).args(["build", "--release", "--quiet"]);
-    for (id, _) in sets.iter().flat_map(|s| s.0.iter()) {
+    for id in sets.iter().flat_map(|s| s.0.iter()) {
         cmd.args(["-p", id]);
     }
     // The Python package's native module too: it shares the whole dependency tree, and its
@@ -46,7 +46,7 @@ fn package_sets(sets: &[(&[(&str, &str)], &Path)]) -> Result<Vec<PathBuf>, Strin
     let mut written = Vec::new();
     for (fmus, out) in sets {
         fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-        for (id, _) in fmus.iter() {
+        for id in fmus.iter() {
             let xml_path = model_description_path(id);
             let xml = fs::read_to_string(&xml_path).map_err(|e| format!("cannot read {}: {e}", xml_path.display()))?;
             let parsed = md::parse(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
@@ -93,7 +93,7 @@ pub fn python_data(fmu_dir: &Path) -> Result<(), String> {
 /// The committed modelDescription of a model: `modelDescriptions/<id>.xml` for the shipped
 /// FMUs, `tests/<crate>/modelDescription.xml` for the test FMUs.
 pub fn model_description_path(id: &str) -> PathBuf {
-    if TEST_FMUS.iter().any(|(t, _)| *t == id) {
+    if TEST_FMUS.contains(&id) {
         root().join("tests").join(id.replace('_', "-")).join("modelDescription.xml")
     } else {
         root().join("modelDescriptions").join(format!("{id}.xml"))

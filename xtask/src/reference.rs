@@ -162,7 +162,7 @@ pub fn run<M: Model>(case: &Case) -> Result<(String, String, String, String), St
 
 /// Regenerate all reference results.
 pub fn write_all() -> Result<(), String> {
-    for (id, _) in crate::FMUS {
+    for id in crate::FMUS {
         let c = case(id);
         let (ih, ir, oh, or) = match *id {
             "fes_bike" => run::<fmu_bike::fmu::BikeFmu>(&c)?,
