@@ -23,6 +23,26 @@
     <Category name="logAll" description="All of the above"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
+  <VendorAnnotations>
+    <Tool name="fescycle">
+      <Modes>
+        <Variable name="passive_model">
+          <Item name="none" value="0" description="no passive moments at all, no damping either"/>
+          <Item name="viscous" value="1" description="viscous damping only, knee_damping and hip_damping"/>
+          <Item name="edrich" value="2" description="Edrich elastic moments, thesis eq. 4.14, Table 4.1, plus viscous damping"/>
+        </Variable>
+        <Variable name="clutch_model">
+          <Item name="rigid" value="0" description="the thesis's momentum-conserving lock"/>
+          <Item name="friction" value="1" description="first-order lag, torque capacity, slip"/>
+          <Item name="electromagnetic" value="2" description="coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet"/>
+        </Variable>
+        <Variable name="integrator_order">
+          <Item name="rk4" value="4" description="classic 4th-order Runge-Kutta, 4 stages"/>
+          <Item name="dp5" value="5" description="Dormand-Prince 5th order at a fixed step, 6 stages"/>
+        </Variable>
+      </Modes>
+    </Tool>
+  </VendorAnnotations>
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="body_height" valueReference="0" causality="parameter" variability="fixed" description="Body height H; Winter anthropometrics scale from it (thesis Table 2.1)">
@@ -61,7 +81,7 @@
       <Real start="9.81" unit="m/s2" min="0" max="100"/>
     </ScalarVariable>
     <!-- 10 -->
-    <ScalarVariable name="passive_model" valueReference="9" causality="parameter" variability="fixed" description="Passive joint moments: 0 none, 1 viscous only, 2 Edrich elastic (thesis eq. 4.14, Table 4.1) + viscous">
+    <ScalarVariable name="passive_model" valueReference="9" causality="parameter" variability="fixed" description="Passive joint moments: 0 none (no passive moments at all, no damping either), 1 viscous (viscous damping only, knee_damping and hip_damping), 2 edrich (Edrich elastic moments, thesis eq. 4.14, Table 4.1, plus viscous damping)">
       <Integer start="2" min="0" max="2"/>
     </ScalarVariable>
     <!-- 11 -->
@@ -101,7 +121,7 @@
       <Real start="0.005" unit="N.m" min="0" max="10000"/>
     </ScalarVariable>
     <!-- 20 -->
-    <ScalarVariable name="clutch_model" valueReference="19" causality="parameter" variability="fixed" description="0 rigid (the thesis's momentum-conserving lock), 1 friction (first-order lag, torque capacity, slip), 2 electromagnetic (coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet)">
+    <ScalarVariable name="clutch_model" valueReference="19" causality="parameter" variability="fixed" description="Clutch model: 0 rigid (the thesis's momentum-conserving lock), 1 friction (first-order lag, torque capacity, slip), 2 electromagnetic (coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet)">
       <Integer start="2" min="0" max="2"/>
     </ScalarVariable>
     <!-- 21 -->
@@ -149,7 +169,7 @@
       <Real start="0.4363323129985824" unit="rad" displayUnit="deg" min="0" max="1.5707963267948966"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="integrator_order" valueReference="31" causality="parameter" variability="fixed" description="Internal fixed-step integrator: 5 Dormand-Prince 5th order (default), 4 classic RK4">
+    <ScalarVariable name="integrator_order" valueReference="31" causality="parameter" variability="fixed" description="Internal fixed-step integrator: 4 rk4 (classic 4th-order Runge-Kutta, 4 stages), 5 dp5 (Dormand-Prince 5th order at a fixed step, 6 stages)">
       <Integer start="5" min="4" max="5"/>
     </ScalarVariable>
     <!-- 33 -->

@@ -14,17 +14,42 @@
     <Category name="logAll" description="All of the above"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
+  <VendorAnnotations>
+    <Tool name="fescycle">
+      <Modes>
+        <Variable name="reference_mode">
+          <Item name="knee_trajectory" value="1" description="knee trajectory, chapter 3: inputs right/left_knee_reference"/>
+          <Item name="cadence" value="2" description="cadence, chapters 4-6"/>
+        </Variable>
+        <Variable name="law">
+          <Item name="pid" value="1" description="PID, eq. 3.1, derivative filter, anti-windup"/>
+          <Item name="mamdani" value="2" description="Mamdani PD-like fuzzy, Tables 3.1/4.4"/>
+          <Item name="pattern" value="3" description="learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis ([`crate::pattern`])"/>
+        </Variable>
+        <Variable name="clutch_logic">
+          <Item name="off" value="0" description="no logic, the clutch stays released"/>
+          <Item name="boolean_crank" value="1" description="Boolean logic on crank and flywheel speed, ch. 3 scenario II, ch. 5"/>
+          <Item name="fuzzy_crank" value="2" description="Sugeno logic on crank and flywheel speed, Table 4.5 (ch. 4, 5.6, 6)"/>
+          <Item name="fuzzy_knee" value="3" description="Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I)"/>
+        </Variable>
+        <Variable name="clutch_rule_table">
+          <Item name="printed" value="0" description="Off on the diagonal, as printed"/>
+          <Item name="principle" value="1" description="decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)"/>
+        </Variable>
+      </Modes>
+    </Tool>
+  </VendorAnnotations>
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="sample_period" valueReference="0" causality="parameter" variability="fixed" description="Controller sample period; a communication step runs every tick in it (thesis: 200 Hz)">
       <Real start="0.005" unit="s" min="0.0001" max="1"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="reference_mode" valueReference="1" causality="parameter" variability="fixed" description="1 knee trajectory (chapter 3, inputs right/left_knee_reference), 2 cadence (chapters 4-6)">
+    <ScalarVariable name="reference_mode" valueReference="1" causality="parameter" variability="fixed" description="What the laws track: 1 knee_trajectory (knee trajectory, chapter 3: inputs right/left_knee_reference), 2 cadence (cadence, chapters 4-6)">
       <Integer start="2" min="1" max="2"/>
     </ScalarVariable>
     <!-- 3 -->
-    <ScalarVariable name="law" valueReference="2" causality="parameter" variability="fixed" description="1 PID (eq. 3.1, derivative filter, anti-windup), 2 Mamdani PD-like fuzzy (Tables 3.1/4.4), 3 learned pattern of crank angle and error (pattern_base_k + pattern_gain_k * e, not in the thesis)">
+    <ScalarVariable name="law" valueReference="2" causality="parameter" variability="fixed" description="Control law: 1 pid (PID, eq. 3.1, derivative filter, anti-windup), 2 mamdani (Mamdani PD-like fuzzy, Tables 3.1/4.4), 3 pattern (learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis ([`crate::pattern`]))">
       <Integer start="2" min="1" max="3"/>
     </ScalarVariable>
     <!-- 4 -->
@@ -132,7 +157,7 @@
       <Real start="0.01" unit="s" min="0" max="10"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="clutch_logic" valueReference="29" causality="parameter" variability="fixed" description="0 off, 1 boolean_crank (ch. 3 scenario II, ch. 5), 2 fuzzy_crank (Table 4.5), 3 fuzzy_knee (Table 3.2)">
+    <ScalarVariable name="clutch_logic" valueReference="29" causality="parameter" variability="fixed" description="Flywheel clutch logic: 0 off (no logic, the clutch stays released), 1 boolean_crank (Boolean logic on crank and flywheel speed, ch. 3 scenario II, ch. 5), 2 fuzzy_crank (Sugeno logic on crank and flywheel speed, Table 4.5 (ch. 4, 5.6, 6)), 3 fuzzy_knee (Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I))">
       <Integer start="2" min="0" max="3"/>
     </ScalarVariable>
     <!-- 31 -->
@@ -176,103 +201,103 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 41 -->
-    <ScalarVariable name="clutch_rule_table" valueReference="40" causality="parameter" variability="fixed" description="Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set): 0 Off as printed, 1 decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower)">
+    <ScalarVariable name="clutch_rule_table" valueReference="40" causality="parameter" variability="fixed" description="Diagonal of Tables 4.5 / 3.2 (crank and flywheel, or knee and flywheel, in the same set): 0 printed (Off on the diagonal, as printed), 1 principle (decided by the sign of the speed difference (the thesis's principle: assist when the crank is slow and the flywheel faster, brake when fast and the flywheel slower))">
       <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- 42 -->
-    <ScalarVariable name="pattern_base_1" valueReference="41" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 0 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_1" valueReference="41" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 1">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 43 -->
-    <ScalarVariable name="pattern_base_2" valueReference="42" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_2" valueReference="42" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 2">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="pattern_base_3" valueReference="43" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 60 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_3" valueReference="43" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 3">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="pattern_base_4" valueReference="44" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 90 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_4" valueReference="44" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 4">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="pattern_base_5" valueReference="45" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 120 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_5" valueReference="45" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 5">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="pattern_base_6" valueReference="46" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 150 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_6" valueReference="46" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 6">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="pattern_base_7" valueReference="47" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 180 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_7" valueReference="47" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 7">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="pattern_base_8" valueReference="48" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 210 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_8" valueReference="48" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 8">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="pattern_base_9" valueReference="49" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 240 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_9" valueReference="49" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 9">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="pattern_base_10" valueReference="50" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 270 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_10" valueReference="50" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 10">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="pattern_base_11" valueReference="51" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 300 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_11" valueReference="51" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 11">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="pattern_base_12" valueReference="52" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at 330 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes)">
+    <ScalarVariable name="pattern_base_12" valueReference="52" causality="parameter" variability="fixed" description="law 3: pattern base pulse width at node k, (k - 1) * 30 deg of the leg's own crank angle (periodic piecewise-linear between the 12 nodes), k = 12">
       <Real start="0" unit="us" min="-2000" max="2000"/>
     </ScalarVariable>
     <!-- 54 -->
-    <ScalarVariable name="pattern_gain_1" valueReference="53" causality="parameter" variability="fixed" description="law 3: pattern gain at 0 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_1" valueReference="53" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 1">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 55 -->
-    <ScalarVariable name="pattern_gain_2" valueReference="54" causality="parameter" variability="fixed" description="law 3: pattern gain at 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_2" valueReference="54" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 2">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 56 -->
-    <ScalarVariable name="pattern_gain_3" valueReference="55" causality="parameter" variability="fixed" description="law 3: pattern gain at 60 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_3" valueReference="55" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 3">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 57 -->
-    <ScalarVariable name="pattern_gain_4" valueReference="56" causality="parameter" variability="fixed" description="law 3: pattern gain at 90 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_4" valueReference="56" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 4">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 58 -->
-    <ScalarVariable name="pattern_gain_5" valueReference="57" causality="parameter" variability="fixed" description="law 3: pattern gain at 120 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_5" valueReference="57" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 5">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="pattern_gain_6" valueReference="58" causality="parameter" variability="fixed" description="law 3: pattern gain at 150 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_6" valueReference="58" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 6">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="pattern_gain_7" valueReference="59" causality="parameter" variability="fixed" description="law 3: pattern gain at 180 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_7" valueReference="59" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 7">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 61 -->
-    <ScalarVariable name="pattern_gain_8" valueReference="60" causality="parameter" variability="fixed" description="law 3: pattern gain at 210 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_8" valueReference="60" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 8">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 62 -->
-    <ScalarVariable name="pattern_gain_9" valueReference="61" causality="parameter" variability="fixed" description="law 3: pattern gain at 240 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_9" valueReference="61" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 9">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 63 -->
-    <ScalarVariable name="pattern_gain_10" valueReference="62" causality="parameter" variability="fixed" description="law 3: pattern gain at 270 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_10" valueReference="62" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 10">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 64 -->
-    <ScalarVariable name="pattern_gain_11" valueReference="63" causality="parameter" variability="fixed" description="law 3: pattern gain at 300 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_11" valueReference="63" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 11">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 65 -->
-    <ScalarVariable name="pattern_gain_12" valueReference="64" causality="parameter" variability="fixed" description="law 3: pattern gain at 330 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1)">
+    <ScalarVariable name="pattern_gain_12" valueReference="64" causality="parameter" variability="fixed" description="law 3: pattern gain at node k, (k - 1) * 30 deg, us per deg/s of cadence error (mode 2) or per degree of knee error (mode 1), k = 12">
       <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <!-- 66 -->

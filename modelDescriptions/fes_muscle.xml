@@ -25,6 +25,24 @@
     <Category name="logAll" description="All of the above"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
+  <VendorAnnotations>
+    <Tool name="fescycle">
+      <Modes>
+        <Variable name="model">
+          <Item name="ferrarin" value="1" description="first-order lag, thesis ch. 2.6.1"/>
+          <Item name="riener" value="2" description="rectus femoris + vasti, thesis ch. 4.2-4.4"/>
+        </Variable>
+        <Variable name="rf_hip_moment_arm_model">
+          <Item name="constant" value="0" description="the constant rf_hip_moment_arm (the printed eq. 4.11 gives &gt; 0.3 m at 1 rad)"/>
+          <Item name="printed_polynomial" value="1" description="the printed polynomial of eq. 4.11"/>
+        </Variable>
+        <Variable name="stimulus_count_mode">
+          <Item name="burst" value="0" description="a burst of consecutive steps with a pulse"/>
+          <Item name="phase" value="1" description="a stimulation phase (input stimulation_phase != 0) with a pulse"/>
+        </Variable>
+      </Modes>
+    </Tool>
+  </VendorAnnotations>
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="model" valueReference="0" causality="parameter" variability="fixed" description="Muscle model: 1 ferrarin (first-order lag, thesis ch. 2.6.1), 2 riener (rectus femoris + vasti, thesis ch. 4.2-4.4)">
@@ -135,7 +153,7 @@
       <Real start="2340" unit="N" min="1" max="10000"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="rf_hip_moment_arm_model" valueReference="27" causality="parameter" variability="fixed" description="Rectus femoris hip moment arm: 0 constant rf_hip_moment_arm (default; the printed eq. 4.11 gives &gt; 0.3 m at 1 rad), 1 printed polynomial of eq. 4.11">
+    <ScalarVariable name="rf_hip_moment_arm_model" valueReference="27" causality="parameter" variability="fixed" description="Rectus femoris hip moment arm: 0 constant (the constant rf_hip_moment_arm (the printed eq. 4.11 gives &gt; 0.3 m at 1 rad)), 1 printed_polynomial (the printed polynomial of eq. 4.11)">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <!-- 29 -->
@@ -235,7 +253,7 @@
       <Real start="0.001" unit="s" min="0.00001" max="0.01"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="stimulus_count_mode" valueReference="52" causality="parameter" variability="fixed" description="What one stimulus (X of eq. 2.6) is: 0 a burst of consecutive steps with a pulse, 1 a stimulation phase (input stimulation_phase != 0) with a pulse">
+    <ScalarVariable name="stimulus_count_mode" valueReference="52" causality="parameter" variability="fixed" description="What one stimulus (X of eq. 2.6) is: 0 burst (a burst of consecutive steps with a pulse), 1 phase (a stimulation phase (input stimulation_phase != 0) with a pulse)">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <!-- 54 -->

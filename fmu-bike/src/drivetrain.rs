@@ -1,5 +1,5 @@
 //! Bearing friction, flywheel, gear and clutch parameters (thesis chapters 2.4, 5.2, 5.4,
-//! Appendix A.3-A.4; SPEC section 4).
+//! Appendix A.3-A.4).
 //!
 //! - Crank bearing: the thesis's vN4D ball-bearing friction, rotational coefficient 0.0015 at
 //!   an effective radius 0.01 m (ch. 2.4): `T = mu * r_b * F_n`. vN4D used the bearing
@@ -41,22 +41,16 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Clutch model (FMU parameter `clutch_model`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ClutchModel {
-    Rigid,
-    Friction,
-    Electromagnetic,
-}
-
-impl fmi2_export::Bind<i32> for ClutchModel {
-    fn bind(i: i32) -> Result<Self, String> {
-        match i {
-            0 => Ok(ClutchModel::Rigid),
-            1 => Ok(ClutchModel::Friction),
-            2 => Ok(ClutchModel::Electromagnetic),
-            _ => Err("allowed 0 (rigid), 1 (friction), 2 (electromagnetic)".into()),
-        }
+fmi2_export::modes! {
+    /// Clutch model (FMU parameter `clutch_model`; module docs).
+    #[derive(Serialize, Deserialize)]
+    pub enum ClutchModel {
+        /// the thesis's momentum-conserving lock
+        Rigid = 0 => "rigid",
+        /// first-order lag, torque capacity, slip
+        Friction = 1 => "friction",
+        /// coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet
+        Electromagnetic = 2 => "electromagnetic",
     }
 }
 
@@ -84,27 +78,15 @@ pub struct BearingParams {
 }
 
 impl Default for BearingParams {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        BearingParams { coefficient: 0.0015, radius: 0.01, load: 200.0, smoothing_speed: 0.01 }
+        crate::dynamics::PlantParams::default().bearing
     }
 }
 
 impl BearingParams {
     pub fn torque(&self) -> f64 {
         self.coefficient * self.radius * self.load
-    }
-    pub fn validate(&self) -> Result<(), String> {
-        let chk = fmi2_export::check::in_range;
-        chk("bearing_friction_coefficient", self.coefficient, 0.0, 1.0, "")?;
-        chk("bearing_radius", self.radius, 0.0, 1.0, "m")?;
-        chk("bearing_load", self.load, 0.0, 1e5, "N")?;
-        if !(self.smoothing_speed.is_finite() && self.smoothing_speed > 0.0 && self.smoothing_speed <= 10.0) {
-            return Err(format!(
-                "friction_smoothing_speed = {} rad/s is invalid: must be > 0 and <= 10 rad/s",
-                self.smoothing_speed
-            ));
-        }
-        Ok(())
     }
 }
 
@@ -136,20 +118,9 @@ pub struct FlywheelParams {
 }
 
 impl Default for FlywheelParams {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        FlywheelParams {
-            enabled: true,
-            mass: 5.0,
-            radius: 0.2,
-            gear_ratio: 0.83,
-            friction_torque: 0.005,
-            clutch_model: ClutchModel::Electromagnetic,
-            clutch_torque_capacity: 10.0,
-            clutch_time_constant: 0.02,
-            clutch_release_time_constant: 0.03,
-            clutch_pull_in_current: 0.5,
-            clutch_drop_out_current: 0.25,
-        }
+        crate::dynamics::PlantParams::default().flywheel
     }
 }
 
@@ -181,29 +152,14 @@ impl FlywheelParams {
     pub fn referred_inertia(&self) -> f64 {
         self.inertia() / (self.gear_ratio * self.gear_ratio)
     }
+    /// The armature drops out at or below the current it pulls in at (each parameter's own
+    /// range is declared in [`crate::fmu`] and checked by the FMI glue).
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: f64, hi: f64, unit: &str| fmi2_export::check::above(name, v, 0.0, hi, unit);
-        pos("flywheel_mass", self.mass, 1000.0, "kg")?;
-        pos("flywheel_radius", self.radius, 5.0, "m")?;
-        pos("gear_ratio", self.gear_ratio, 100.0, "")?;
-        pos("clutch_time_constant", self.clutch_time_constant, 100.0, "s")?;
-        pos("clutch_release_time_constant", self.clutch_release_time_constant, 100.0, "s")?;
         let (up, down) = (self.clutch_pull_in_current, self.clutch_drop_out_current);
-        if !(up > 0.0 && up < 1.0 && down > 0.0 && down <= up) {
+        if !(down <= up) {
             return Err(format!(
-                "clutch_pull_in_current = {up} and clutch_drop_out_current = {down} are invalid: need 0 < drop-out <= pull-in < 1"
+                "clutch_pull_in_current = {up} and clutch_drop_out_current = {down} are invalid: need drop-out <= pull-in"
             ));
-        }
-        if !(self.gear_ratio >= 0.01) {
-            return Err(format!("gear_ratio = {} is invalid: allowed range [0.01, 100]", self.gear_ratio));
-        }
-        for (name, v) in [
-            ("flywheel_friction_torque", self.friction_torque),
-            ("clutch_torque_capacity", self.clutch_torque_capacity),
-        ] {
-            if !(v.is_finite() && (0.0..=1e4).contains(&v)) {
-                return Err(format!("{name} = {v} N.m is invalid: allowed range [0, 10000] N.m"));
-            }
         }
         Ok(())
     }

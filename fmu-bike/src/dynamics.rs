@@ -47,7 +47,8 @@ use crate::kinematics::{Geometry, LegKinematics, Pose};
 use crate::passive::PassiveParams;
 use serde::{Deserialize, Serialize};
 
-/// Everything the plant needs, copied at initialisation.
+/// Everything the plant needs, copied at initialisation. `Default` = the start values
+/// declared in [`crate::fmu`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
     pub geometry: Geometry,
@@ -69,45 +70,11 @@ pub struct PlantParams {
     pub integrator_order: Order,
 }
 
-impl Default for PlantParams {
-    fn default() -> Self {
-        PlantParams {
-            geometry: Geometry::default(),
-            passive: PassiveParams::default(),
-            bearing: BearingParams::default(),
-            flywheel: FlywheelParams::default(),
-            gravity: 9.81,
-            drive_mode: false,
-            drive_cadence: 35.0 * std::f64::consts::PI / 30.0,
-            initial_crank_angle: 110f64.to_radians(),
-            initial_crank_speed: 0.0,
-            initial_flywheel_speed: 0.0,
-            max_internal_step: 0.001,
-            integrator_order: Order::Dp5,
-        }
-    }
-}
-
 impl PlantParams {
+    /// The rules across parameters: the clutch currents and the reachable geometry (each
+    /// parameter's own range is declared in [`crate::fmu`] and checked by the FMI glue).
     pub fn validate(&self) -> Result<(), String> {
-        self.passive.validate()?;
-        self.bearing.validate()?;
         self.flywheel.validate()?;
-        let fin = fmi2_export::check::in_range;
-        fin("gravity", self.gravity, 0.0, 100.0, "m/s2")?;
-        fin("drive_cadence", self.drive_cadence, -100.0, 100.0, "rad/s")?;
-        fin("initial_crank_angle", self.initial_crank_angle, -1e3, 1e3, "rad")?;
-        fin("initial_crank_speed", self.initial_crank_speed, -100.0, 100.0, "rad/s")?;
-        fin("initial_flywheel_speed", self.initial_flywheel_speed, -1000.0, 1000.0, "rad/s")?;
-        if !(self.max_internal_step.is_finite()
-            && self.max_internal_step >= 1e-6
-            && self.max_internal_step <= 0.1)
-        {
-            return Err(format!(
-                "max_internal_step = {} s is invalid: allowed range [1e-6, 0.1] s",
-                self.max_internal_step
-            ));
-        }
         self.geometry.validate()
     }
 }
@@ -278,27 +245,19 @@ fn first_positive<P>(h: f64, g0: f64, g_h: f64, p_h: P, mut g: impl FnMut(f64) -
     (lo, p_lo, hi, p_hi)
 }
 
-/// Internal integrator (FMU parameter `integrator_order`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Order {
-    /// Classic 4th-order Runge-Kutta (4 stages).
-    Rk4,
-    /// Dormand-Prince 5th-order solution used at a fixed step (6 stages; the default).
+fmi2_export::modes! {
+    /// Internal integrator (FMU parameter `integrator_order`).
     ///
     /// A 4th-order method changes by asymptotically exactly 1/16 when the step is halved, so
     /// "less than 1/16" (the convergence check) holds for RK4 only by the sign of its
     /// 5th-order error term (measured here: 0.0624 with damping, 0.0636-0.0651 without).
     /// The 5th-order default meets it with margin (about 1/32) for 1.5 times the work.
-    Dp5,
-}
-
-impl fmi2_export::Bind<i32> for Order {
-    fn bind(i: i32) -> Result<Self, String> {
-        match i {
-            4 => Ok(Order::Rk4),
-            5 => Ok(Order::Dp5),
-            _ => Err("allowed 4 (classic RK4), 5 (Dormand-Prince 5th order)".into()),
-        }
+    #[derive(Serialize, Deserialize)]
+    pub enum Order {
+        /// classic 4th-order Runge-Kutta, 4 stages
+        Rk4 = 4 => "rk4",
+        /// Dormand-Prince 5th order at a fixed step, 6 stages
+        Dp5 = 5 => "dp5",
     }
 }
 

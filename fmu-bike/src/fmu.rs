@@ -1,13 +1,17 @@
-//! FMI 2.0 adapter of `fes_bike` (variable names and units of INTERFACES.md).
+//! FMI 2.0 adapter of `fes_bike`.
 //!
 //! Every variable is declared once below (`fmi2_export::fmu_variables!`): its value reference
 //! (`vr::<name>`), its row of the variable table and, for parameters and inputs, the field of
-//! [`PlantParams`] or [`Inputs`] it is read into. Parameters are read and validated at
+//! [`PlantParams`] or [`Inputs`] it is read into; the start values and ranges are written
+//! there only ([`PlantParams`]' `Default` and the glue's range checks come from them).
+//! Parameters are read and validated at
 //! `initialize`; `do_step` reads
 //! inputs by value reference, advances the [`Plant`] and writes every output. No lookups by
 //! name and no allocation while stepping.
 
-use crate::dynamics::{Coupling, Inputs, Plant, PlantParams, E_CL, E_DISS, E_EL, W_DRV, W_LOAD, W_MUS};
+use crate::drivetrain::ClutchModel;
+use crate::dynamics::{Coupling, Inputs, Order, Plant, PlantParams, E_CL, E_DISS, E_EL, W_DRV, W_LOAD, W_MUS};
+use crate::passive::PassiveModel;
 use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -34,8 +38,8 @@ fmi2_export::fmu_variables! {
         7 crank_assembly_inertia: Real = 0.01, unit = "kg.m2", min = 0.0, max = 100.0 => geometry.crank_assembly_inertia;
         /// Gravitational acceleration; 0 for the inertia measurement (thesis eq. 5.3)
         8 gravity: Real = 9.81, unit = "m/s2", min = 0.0, max = 100.0 => gravity;
-        /// Passive joint moments: 0 none, 1 viscous only, 2 Edrich elastic (thesis eq. 4.14, Table 4.1) + viscous
-        9 passive_model: Integer = 2, min = 0.0, max = 2.0 => passive.model;
+        /// Passive joint moments
+        9 passive_model: PassiveModel = PassiveModel::Edrich => passive.model;
         /// Knee viscous damping (thesis eq. 4.15; chapter 3 used 0.287)
         10 knee_damping: Real = 1.0, unit = "N.m.s/rad", min = 0.0, max = 100.0 => passive.knee_damping;
         /// Hip viscous damping (thesis eq. 4.15; chapter 3 used 0)
@@ -54,8 +58,8 @@ fmi2_export::fmu_variables! {
         17 gear_ratio: Real = 0.83, min = 0.01, max = 100.0 => flywheel.gear_ratio;
         /// Flywheel bearing friction torque (regularised Coulomb)
         18 flywheel_friction_torque: Real = 0.005, unit = "N.m", min = 0.0, max = 10000.0 => flywheel.friction_torque;
-        /// 0 rigid (the thesis's momentum-conserving lock), 1 friction (first-order lag, torque capacity, slip), 2 electromagnetic (coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet)
-        19 clutch_model: Integer = 2, min = 0.0, max = 2.0 => flywheel.clutch_model;
+        /// Clutch model
+        19 clutch_model: ClutchModel = ClutchModel::Electromagnetic => flywheel.clutch_model;
         /// Friction and electromagnetic clutch torque capacity at rated current, crank side
         20 clutch_torque_capacity: Real = 10.0, unit = "N.m", min = 0.0, max = 10000.0 => flywheel.clutch_torque_capacity;
         /// Friction clutch engagement time constant; electromagnetic: coil time constant when energised (pull-in after tau ln(1 / (1 - pull-in current)))
@@ -78,8 +82,8 @@ fmi2_export::fmu_variables! {
         29 friction_smoothing_speed: Real = 0.01, unit = "rad/s", display = "rpm", min = 1e-4, max = 10.0 => bearing.smoothing_speed;
         /// Smallest knee flexion the leg may reach over the revolution; a crank geometry needing less is unreachable (0 = purely geometric limit)
         30 min_knee_flexion: Real = 25.0 * PI / 180.0, unit = "rad", display = "deg", min = 0.0, max = PI / 2.0 => geometry.min_knee_flexion;
-        /// Internal fixed-step integrator: 5 Dormand-Prince 5th order (default), 4 classic RK4
-        31 integrator_order: Integer = 5, min = 4.0, max = 5.0 => integrator_order;
+        /// Internal fixed-step integrator
+        31 integrator_order: Order = Order::Dp5 => integrator_order;
         /// Electromagnetic clutch: coil time constant when de-energised (release after tau ln(pull-in current / drop-out current) from pull-in)
         32 clutch_release_time_constant: Real = 0.03, unit = "s", min = 1e-4, max = 100.0 => flywheel.clutch_release_time_constant;
         /// Electromagnetic clutch: coil current (fraction of rated) at which the armature pulls in and torque appears
@@ -250,6 +254,7 @@ pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
 impl Model for BikeFmu {
     const MODEL_IDENTIFIER: &'static str = "fes_bike";
     const GUID: &'static str = "{6f1c2a1e-5b7d-4c1a-9b1e-0fe5b1ce0b1e}";
+    const DESCRIPTION: &'static str = "Seated humanoid legs, crank, flywheel, gear and clutch of an FES-cycling ergometer";
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {

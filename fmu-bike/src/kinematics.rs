@@ -60,35 +60,17 @@ pub struct Geometry {
 }
 
 impl Default for Geometry {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        Geometry {
-            body_height: 1.80,
-            body_mass: 70.0,
-            trunk_recline: 60f64.to_radians(),
-            crank_x: 0.70,
-            crank_y: 0.0,
-            crank_length: 0.14,
-            pedal_forward_offset: 0.0,
-            crank_assembly_inertia: 0.01,
-            min_knee_flexion: 25f64.to_radians(),
-        }
+        crate::dynamics::PlantParams::default().geometry
     }
 }
 
-use fmi2_export::check::{above as check_open, in_range as check};
-
 impl Geometry {
-    /// Range checks and the reachability scan of the whole revolution.
+    /// The reachability scan of the whole revolution, the rule across the geometry
+    /// parameters (each one's own range is declared in [`crate::fmu`] and checked by the FMI
+    /// glue).
     pub fn validate(&self) -> Result<(), String> {
-        check_open("body_height", self.body_height, 0.0, 3.0, "m")?;
-        check_open("body_mass", self.body_mass, 0.0, 500.0, "kg")?;
-        check("trunk_recline", self.trunk_recline, -0.5 * PI, 0.5 * PI, "rad")?;
-        check("crank_x", self.crank_x, -3.0, 3.0, "m")?;
-        check("crank_y", self.crank_y, -3.0, 3.0, "m")?;
-        check_open("crank_length", self.crank_length, 0.0, 1.0, "m")?;
-        check("pedal_forward_offset", self.pedal_forward_offset, -0.5, 0.5, "m")?;
-        check("crank_assembly_inertia", self.crank_assembly_inertia, 0.0, 100.0, "kg.m2")?;
-        check("min_knee_flexion", self.min_knee_flexion, 0.0, 0.5 * PI, "rad")?;
         self.reachability()
     }
 
@@ -405,11 +387,4 @@ mod tests {
         assert!((kmin.to_degrees() - 19.7).abs() < 0.2, "{}", kmin.to_degrees());
     }
 
-    #[test]
-    fn invalid_geometry_names_the_parameter() {
-        let e = Geometry { crank_length: 0.0, ..Default::default() }.validate().unwrap_err();
-        assert!(e.contains("crank_length"), "{e}");
-        let e = Geometry { body_mass: -1.0, ..Default::default() }.validate().unwrap_err();
-        assert!(e.contains("body_mass = -1"), "{e}");
-    }
 }

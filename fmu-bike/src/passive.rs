@@ -1,4 +1,4 @@
-//! Passive joint moments (SPEC section 4; thesis chapter 4.2.3).
+//! Passive joint moments (thesis chapter 4.2.3).
 //!
 //! - Elastic: the paraplegic double-exponential model of Edrich et al. (2000), thesis
 //!   eq. 4.14 with the coefficients of Table 4.1. Angles in degrees (flexion positive,
@@ -19,25 +19,16 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Passive model selector (FMU parameter `passive_model`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum PassiveModel {
-    /// No passive moments at all (no damping either).
-    None,
-    /// Viscous damping only (`knee_damping`, `hip_damping`).
-    Viscous,
-    /// Edrich elastic moments (eq. 4.14, Table 4.1) plus viscous damping.
-    Edrich,
-}
-
-impl fmi2_export::Bind<i32> for PassiveModel {
-    fn bind(i: i32) -> Result<Self, String> {
-        match i {
-            0 => Ok(PassiveModel::None),
-            1 => Ok(PassiveModel::Viscous),
-            2 => Ok(PassiveModel::Edrich),
-            _ => Err("allowed 0 (none), 1 (viscous), 2 (Edrich elastic + viscous)".into()),
-        }
+fmi2_export::modes! {
+    /// Passive model selector (FMU parameter `passive_model`).
+    #[derive(Serialize, Deserialize)]
+    pub enum PassiveModel {
+        /// no passive moments at all, no damping either
+        None = 0 => "none",
+        /// viscous damping only, knee_damping and hip_damping
+        Viscous = 1 => "viscous",
+        /// Edrich elastic moments, thesis eq. 4.14, Table 4.1, plus viscous damping
+        Edrich = 2 => "edrich",
     }
 }
 
@@ -82,21 +73,13 @@ pub struct PassiveParams {
 }
 
 impl Default for PassiveParams {
+    /// The declared start values ([`crate::fmu`]; their ranges checked by the FMI glue).
     fn default() -> Self {
-        PassiveParams { model: PassiveModel::Edrich, knee_damping: 1.0, hip_damping: 2.0 }
+        crate::dynamics::PlantParams::default().passive
     }
 }
 
 impl PassiveParams {
-    pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [("knee_damping", self.knee_damping), ("hip_damping", self.hip_damping)] {
-            if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
-                return Err(format!("{name} = {v} N.m.s/rad is invalid: allowed range [0, 100]"));
-            }
-        }
-        Ok(())
-    }
-
     /// Elastic (knee, hip) moments in N m, flexion positive, from knee and hip flexion in rad.
     #[inline]
     pub fn elastic(&self, knee: f64, hip: f64) -> (f64, f64) {

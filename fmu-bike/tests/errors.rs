@@ -29,6 +29,7 @@ fn usable_after_reset(inst: &mut Instance<BikeFmu>) {
 fn invalid_parameters_fail_initialisation_naming_the_parameter() {
     let cases: Vec<(P, &str)> = vec![
         (P::R(vr::body_mass, -70.0), "body_mass"),
+        (P::R(vr::body_mass, -1.0), "body_mass = -1"),
         (P::R(vr::body_height, 0.0), "body_height"),
         (P::R(vr::flywheel_mass, -5.0), "flywheel_mass"),
         (P::R(vr::flywheel_radius, -0.2), "flywheel_radius"),

@@ -10,8 +10,8 @@
   <TypeDefinitions>
     <SimpleType name="Mode">
       <Enumeration>
-        <Item name="decay" value="1"/>
-        <Item name="grow" value="2"/>
+        <Item name="decay" value="1" description="dx/dt = -rate x"/>
+        <Item name="grow" value="2" description="dx/dt = rate x"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Acceleration">

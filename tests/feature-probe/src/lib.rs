@@ -18,41 +18,25 @@
 //!
 //! Inputs are held over each communication step.
 
-use fmi2_export::{Bind, Context, EnumerationType, Model, Start, Values, Variable};
+use fmi2_export::{Context, EnumerationType, Model, Modes, Start, Values, Variable};
 use serde::{Deserialize, Serialize};
 
+fmi2_export::modes! {
+    /// `mode`: the sign of `x`'s rate.
+    #[derive(Serialize, Deserialize)]
+    pub enum Mode {
+        /// dx/dt = -rate x
+        Decay = 1 => "decay",
+        /// dx/dt = rate x
+        Grow = 2 => "grow",
+    }
+}
+
 /// The `Mode` enumeration of `mode` and `mode_out`.
-pub const MODE: EnumerationType = EnumerationType { name: "Mode", items: &[("decay", 1), ("grow", 2)] };
+pub const MODE: EnumerationType = EnumerationType { name: "Mode", items: <Mode as Modes>::ITEMS };
 
-/// `mode`: the sign of `x`'s rate.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Mode {
-    #[default]
-    Decay,
-    Grow,
-}
-
-impl Bind<i32> for Mode {
-    fn bind(v: i32) -> Result<Self, String> {
-        match v {
-            1 => Ok(Mode::Decay),
-            2 => Ok(Mode::Grow),
-            _ => Err("allowed 1 (decay), 2 (grow)".into()),
-        }
-    }
-}
-
-impl Mode {
-    fn code(self) -> i32 {
-        match self {
-            Mode::Decay => 1,
-            Mode::Grow => 2,
-        }
-    }
-}
-
-/// The parameters.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// The parameters (`Default`: the declared start values).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     pub mode: Mode,
     pub rate: f64,
@@ -74,7 +58,7 @@ pub struct Inputs {
 fmi2_export::fmu_variables! {
     parameters -> Params {
         /// Sign of x's rate: decay (dx/dt = -rate x) or grow (dx/dt = rate x)
-        0 mode: Integer = 1, enumeration = &MODE => mode;
+        0 mode: Integer = Mode::Decay as i32, enumeration = &MODE => mode;
         /// Rate of x
         1 rate: Real = 0.5, unit = "1/s", min = 0.0, max = 100.0 => rate;
         /// Acceleration of velocity (declared type Acceleration, whose unit is m/s2)
@@ -138,7 +122,7 @@ impl FeatureProbe {
             .ok_or_else(|| format!("level + offset = {} + {} does not fit a 32-bit Integer", i.level, p.offset))?;
         values.set_integer(vr::level_out, level);
         values.set_boolean(vr::enabled_out, i.enabled);
-        values.set_integer(vr::mode_out, p.mode.code());
+        values.set_integer(vr::mode_out, p.mode.value());
         values.set_integer(vr::steps, self.steps);
         // echo = label ":" command, reusing the output's buffer.
         let mut echo = std::mem::take(&mut values.strings[vr::echo as usize]);
@@ -154,6 +138,8 @@ impl FeatureProbe {
 impl Model for FeatureProbe {
     const MODEL_IDENTIFIER: &'static str = "feature_probe";
     const GUID: &'static str = "{6f1c2a4e-9d3b-4c8a-b1e5-7a2f0c9d4e61}";
+    const DESCRIPTION: &'static str =
+        "Test FMU: an enumeration, String variables, a declared type with a unit, states with settable start values, discrete inputs and a termination request";
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {
