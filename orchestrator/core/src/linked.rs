@@ -133,7 +133,7 @@ pub fn model_info<M: Model>() -> ModelInfo {
             description: v.description.to_string(),
             min: v.min.is_finite().then_some(v.min),
             max: v.max.is_finite().then_some(v.max),
-            items: v.items.iter().map(|(n, k)| (n.to_string(), *k)).collect(),
+            items: v.items.iter().map(|i| (i.name.to_string(), i.value)).collect(),
             initial: v.initial_exact.then(|| "exact".to_string()),
             initial_dependencies: fmi2_export::md::initial_dependencies(M::VARIABLES, i)
                 .map(|d| d.iter().map(|&k| M::VARIABLES[k - 1].name.to_string()).collect()),
