@@ -24,7 +24,7 @@
         <Variable name="law">
           <Item name="pid" value="1" description="PID, eq. 3.1, derivative filter, anti-windup"/>
           <Item name="mamdani" value="2" description="Mamdani PD-like fuzzy, Tables 3.1/4.4"/>
-          <Item name="pattern" value="3" description="learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis ([`crate::pattern`])"/>
+          <Item name="pattern" value="3" description="learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis"/>
         </Variable>
         <Variable name="clutch_logic">
           <Item name="off" value="0" description="no logic, the clutch stays released"/>
@@ -49,7 +49,7 @@
       <Integer start="2" min="1" max="2"/>
     </ScalarVariable>
     <!-- 3 -->
-    <ScalarVariable name="law" valueReference="2" causality="parameter" variability="fixed" description="Control law: 1 pid (PID, eq. 3.1, derivative filter, anti-windup), 2 mamdani (Mamdani PD-like fuzzy, Tables 3.1/4.4), 3 pattern (learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis ([`crate::pattern`]))">
+    <ScalarVariable name="law" valueReference="2" causality="parameter" variability="fixed" description="Control law: 1 pid (PID, eq. 3.1, derivative filter, anti-windup), 2 mamdani (Mamdani PD-like fuzzy, Tables 3.1/4.4), 3 pattern (learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis)">
       <Integer start="2" min="1" max="3"/>
     </ScalarVariable>
     <!-- 4 -->

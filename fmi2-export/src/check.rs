@@ -1,6 +1,7 @@
-//! Parameter range checks with the message every model uses:
-//! `"<name> = <value> <unit> is invalid: <why>"`, so a person sees which parameter, its
-//! value and the allowed range.
+//! The message of an invalid value every model and the glue use,
+//! `"<name> = <value> <unit> is invalid: <why>"` (the glue checks each parameter's declared
+//! range with it; a model's `validate()` its rules across parameters), and the bound on the
+//! internal steps of one `fmi2DoStep`.
 
 use crate::variables::Num;
 
@@ -8,26 +9,6 @@ use crate::variables::Num;
 pub fn invalid(name: &str, value: f64, unit: &str, why: &str) -> String {
     let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
     format!("{name} = {}{unit} is invalid: {why}", Num(value))
-}
-
-/// Finite and within `[lo, hi]`.
-pub fn in_range(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        let u = if unit.is_empty() { String::new() } else { format!(" {unit}") };
-        Err(invalid(name, value, unit, &format!("allowed range [{}, {}]{u}", Num(lo), Num(hi))))
-    }
-}
-
-/// Finite and within `(lo, hi]`.
-pub fn above(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String> {
-    if value.is_finite() && value > lo && value <= hi {
-        Ok(())
-    } else {
-        let u = if unit.is_empty() { String::new() } else { format!(" {unit}") };
-        Err(invalid(name, value, unit, &format!("must be > {} and <= {}{u}", Num(lo), Num(hi))))
-    }
 }
 
 /// The most internal steps (integrator steps, controller ticks) one `fmi2DoStep` may take,
@@ -56,14 +37,9 @@ mod tests {
 
     #[test]
     fn messages_name_parameter_value_and_range() {
-        assert_eq!(in_range("g", 1.0, 0.0, 2.0, "m/s2"), Ok(()));
-        assert_eq!(
-            in_range("gravity", -1.0, 0.0, 100.0, "m/s2").unwrap_err(),
-            "gravity = -1 m/s2 is invalid: allowed range [0, 100] m/s2"
-        );
-        assert_eq!(above("gear_ratio", 0.0, 0.0, 100.0, "").unwrap_err(), "gear_ratio = 0 is invalid: must be > 0 and <= 100");
-        assert_eq!(above("m", 1e300, 0.0, 1e3, "kg").unwrap_err(), "m = 1e300 kg is invalid: must be > 0 and <= 1000 kg");
-        assert!(in_range("x", f64::NAN, 0.0, 1.0, "").is_err());
+        assert_eq!(invalid("gravity", -1.0, "m/s2", "allowed range [0, 100] m/s2"), "gravity = -1 m/s2 is invalid: allowed range [0, 100] m/s2");
+        assert_eq!(invalid("gear_ratio", 0.0, "", "must be > 0"), "gear_ratio = 0 is invalid: must be > 0");
+        assert_eq!(invalid("m", 1e300, "kg", "too large"), "m = 1e300 kg is invalid: too large");
     }
 
     #[test]

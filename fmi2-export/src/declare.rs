@@ -57,16 +57,18 @@
 //! `name_n` (value references `vr` .. `vr + n - 1`, each description followed by `, k = <k>`),
 //! element `k` bound to `field[k - 1]`. From the entries the macro writes:
 //! - `pub mod vr`: one `u32` constant per variable, named as the variable (so
-//!   `vr::crank_x` is the value reference of `crank_x`);
+//!   `vr::crank_x` is the value reference of `crank_x`; an array: one `&[u32]`, so
+//!   `vr::name[k - 1]` is that of `name_k`);
 //! - `pub const VARIABLES: &[Variable]`: the table the glue, `cargo xtask md-draft` and the
 //!   modelDescription check read; each `key [= value]` calls the [`Variable`] builder of that
 //!   name (`unit`, `display`, `tunable`, `min`, `max`, ...);
 //! - `impl Default for P`: the declared start values, bound onto the blank `P`
 //!   ([`declared`], [`crate::blank`]), or onto `base()` with the form `parameters -> P = base`
-//!   (for fields that are not FMU parameters). The start values and ranges are written here only: the
-//!   parameter struct derives no `Default` of its own, its physics sub-structs take theirs
-//!   from it, and a hand-written `validate()` keeps only rules across parameters (the glue
-//!   checks each declared range when a value is set and at fmi2ExitInitializationMode);
+//!   (for fields that are not FMU parameters). The start values and ranges are written here
+//!   only: the parameter struct derives no `Default` of its own, its physics sub-structs take
+//!   theirs from it, and a hand-written `validate()` keeps only rules across parameters (the
+//!   glue checks each declared range at fmi2ExitInitializationMode and when a tunable
+//!   parameter is set);
 //! - `pub fn bind_parameters(&Values, &mut P)`, `pub fn read_parameters(&Values) ->
 //!   Result<P, Vec<String>>` (from `P::default()`) and `pub fn read_inputs(&Values) ->
 //!   Result<I, Vec<String>>` (from `I::default()`): write each bound variable's current
@@ -349,27 +351,30 @@ macro_rules! __fmu_start {
     ($mode:ident, $e:expr) => { $crate::Start::Integer($e as i32) };
 }
 
-/// A mode parameter (its type a [`modes!`](crate::modes) enum) gets the items (and the
-/// range they span); the others are as declared.
+/// `$mode` for a parameter whose type is a [`modes!`](crate::modes) enum, `$plain` for the
+/// FMI types (only the chosen expression is expanded).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmu_if_mode {
+    (Real, $mode:expr, $plain:expr) => { $plain };
+    (Integer, $mode:expr, $plain:expr) => { $plain };
+    (Boolean, $mode:expr, $plain:expr) => { $plain };
+    (String, $mode:expr, $plain:expr) => { $plain };
+    ($t:ident, $mode:expr, $plain:expr) => { $mode };
+}
+
+/// A mode parameter gets the items (and the range they span); the others are as declared.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmu_typed {
-    (Real, $v:expr) => { $v };
-    (Integer, $v:expr) => { $v };
-    (Boolean, $v:expr) => { $v };
-    (String, $v:expr) => { $v };
-    ($mode:ident, $v:expr) => { $v.modes(<$mode as $crate::Modes>::ITEMS) };
+    ($t:ident, $v:expr) => { $crate::__fmu_if_mode!($t, $v.modes(<$t as $crate::Modes>::ITEMS), $v) };
 }
 
 /// A mode parameter's description ends with its items (`"Control law: 1 pid (...), ..."`).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmu_desc {
-    (Real, $d:expr) => { $d };
-    (Integer, $d:expr) => { $d };
-    (Boolean, $d:expr) => { $d };
-    (String, $d:expr) => { $d };
-    ($mode:ident, $d:expr) => { $crate::const_concat!($d, ": ", <$mode as $crate::Modes>::TEXT) };
+    ($t:ident, $d:expr) => { $crate::__fmu_if_mode!($t, $crate::const_concat!($d, ": ", <$t as $crate::Modes>::TEXT), $d) };
 }
 
 #[doc(hidden)]

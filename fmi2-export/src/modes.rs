@@ -20,7 +20,8 @@
 //! ```
 //!
 //! Each item is `Variant = value => "name"` after its doc comment (required: it is the item's
-//! description) and any other attributes (`#[default]`). The macro writes the enum (`Clone, Copy, Debug, PartialEq, Eq`, the value as
+//! description). The enum has no `Default` of its own: a parameter's default is its declared
+//! start value. The macro writes the enum (`Clone, Copy, Debug, PartialEq, Eq`, the value as
 //! its discriminant; attributes before `enum`, such as serde derives, are kept), its
 //! [`Modes`] impl (the items table and their text) and `Bind<i32>` (a value outside the items
 //! is refused with a message listing them).
@@ -125,13 +126,13 @@ macro_rules! modes {
     (
         $(#[$meta:meta])*
         $vis:vis enum $name:ident {
-            $( $(#[doc = $doc:literal])+ $(#[$vattr:meta])* $variant:ident = $value:literal => $item:literal ),+ $(,)?
+            $( $(#[doc = $doc:literal])+ $variant:ident = $value:literal => $item:literal ),+ $(,)?
         }
     ) => {
         $(#[$meta])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         $vis enum $name {
-            $( $(#[doc = $doc])+ $(#[$vattr])* $variant = $value, )+
+            $( $(#[doc = $doc])+ $variant = $value, )+
         }
 
         impl $crate::Modes for $name {

@@ -263,6 +263,20 @@ pub struct Values {
     pub strings: Vec<String>,
 }
 
+/// `get(vr)` and `set(vr, value)` of one typed vector of [`Values`].
+macro_rules! accessors {
+    ($($get:ident, $set:ident, $vec:ident: $t:ty;)*) => {$(
+        #[inline]
+        pub fn $get(&self, vr: u32) -> $t {
+            self.$vec[vr as usize]
+        }
+        #[inline]
+        pub fn $set(&mut self, vr: u32, value: $t) {
+            self.$vec[vr as usize] = value;
+        }
+    )*};
+}
+
 impl Values {
     /// Values holding every variable's start value (0 / false / "" where there is none).
     pub fn from_variables(vars: &[Variable]) -> Self {
@@ -286,30 +300,12 @@ impl Values {
         values
     }
 
-    #[inline]
-    pub fn real(&self, vr: u32) -> f64 {
-        self.reals[vr as usize]
+    accessors! {
+        real, set_real, reals: f64;
+        integer, set_integer, integers: i32;
+        boolean, set_boolean, booleans: bool;
     }
-    #[inline]
-    pub fn set_real(&mut self, vr: u32, value: f64) {
-        self.reals[vr as usize] = value;
-    }
-    #[inline]
-    pub fn integer(&self, vr: u32) -> i32 {
-        self.integers[vr as usize]
-    }
-    #[inline]
-    pub fn set_integer(&mut self, vr: u32, value: i32) {
-        self.integers[vr as usize] = value;
-    }
-    #[inline]
-    pub fn boolean(&self, vr: u32) -> bool {
-        self.booleans[vr as usize]
-    }
-    #[inline]
-    pub fn set_boolean(&mut self, vr: u32, value: bool) {
-        self.booleans[vr as usize] = value;
-    }
+
     #[inline]
     pub fn string(&self, vr: u32) -> &str {
         &self.strings[vr as usize]

@@ -48,7 +48,7 @@ fmi2_export::modes! {
         Pid = 1 => "pid",
         /// Mamdani PD-like fuzzy, Tables 3.1/4.4
         Fuzzy = 2 => "mamdani",
-        /// learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis ([`crate::pattern`])
+        /// learned pattern of crank angle and error, pattern_base_k + pattern_gain_k * e, not in the thesis
         Pattern = 3 => "pattern",
     }
 }

@@ -60,13 +60,19 @@ impl ForceDropCoefficients {
 
 fmi2_export::modes! {
     /// What counts as one stimulus (X of eq. 2.6); see the module docs.
-    #[derive(Default, Serialize, Deserialize)]
+    #[derive(Serialize, Deserialize)]
     pub enum StimulusCount {
         /// a burst of consecutive steps with a pulse
-        #[default]
         Bursts = 0 => "burst",
         /// a stimulation phase (input stimulation_phase != 0) with a pulse
         PhaseEntries = 1 => "phase",
+    }
+}
+
+impl Default for StimulusCount {
+    /// The declared start value of `stimulus_count_mode` ([`crate::fmu`]).
+    fn default() -> Self {
+        crate::fmu::MuscleParameters::default().stimulus_count
     }
 }
 

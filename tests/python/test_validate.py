@@ -101,3 +101,33 @@ def test_model_structure_and_attributes(md, variables):
     no_start = [v.name for v in variables.inputs if v.start is None]
     assert not no_start, f"inputs without a start value: {no_start}"
     assert variables.outputs, "the FMU has no outputs"
+
+
+def test_mode_parameters_name_their_values_in_the_vendor_annotation(fmu_id, fmu_path):
+    """The `fescycle` tool's <VendorAnnotations> lists the named values of each mode
+    parameter (an Integer, not an Enumeration: libcosim 0.11 does not list Enumerations):
+    each names an Integer parameter whose min/max span its items and whose description
+    ends with them ("...: 1 pid (...), 2 mamdani (...)"), read here with lxml, independently
+    of the Rust reader."""
+    from lxml import etree
+
+    with zipfile.ZipFile(fmu_path) as z:
+        root = etree.fromstring(z.read("modelDescription.xml"))
+    tools = root.findall("VendorAnnotations/Tool[@name='fescycle']")
+    assert len(tools) == 1, f"{fmu_id}: expected one fescycle vendor annotation"
+    modes = tools[0].findall("Modes/Variable")
+    assert modes, f"{fmu_id}: no mode parameters annotated"
+    scalars = {sv.get("name"): sv for sv in root.iterfind("ModelVariables/ScalarVariable")}
+    for mode in modes:
+        name = mode.get("name")
+        sv = scalars.get(name)
+        assert sv is not None, f"{fmu_id}: the annotation names '{name}', which is not a variable"
+        integer = sv.find("Integer")
+        assert sv.get("causality") == "parameter" and integer is not None, f"{fmu_id}: '{name}' is not an Integer parameter"
+        items = [(i.get("name"), int(i.get("value")), i.get("description")) for i in mode.findall("Item")]
+        values = [v for _, v, _ in items]
+        assert len(set(values)) == len(values) and len({n for n, _, _ in items}) == len(items), f"{fmu_id}.{name}: {items}"
+        assert (int(integer.get("min")), int(integer.get("max"))) == (min(values), max(values)), f"{fmu_id}.{name}"
+        assert int(integer.get("start")) in values, f"{fmu_id}.{name}: start is not an item"
+        text = ", ".join(f"{v} {n} ({d})" for n, v, d in items)
+        assert sv.get("description").endswith(": " + text), f"{fmu_id}.{name}: {sv.get('description')!r} vs {text!r}"
