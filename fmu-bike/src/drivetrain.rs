@@ -44,27 +44,15 @@ pub struct BearingParams {
 }
 
 impl Default for BearingParams {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        BearingParams { coefficient: 0.0015, radius: 0.01, load: 200.0, smoothing_speed: 0.01 }
+        crate::dynamics::PlantParams::default().bearing
     }
 }
 
 impl BearingParams {
     pub fn torque(&self) -> f64 {
         self.coefficient * self.radius * self.load
-    }
-    pub fn validate(&self) -> Result<(), String> {
-        let chk = fmi2_export::check::in_range;
-        chk("bearing_friction_coefficient", self.coefficient, 0.0, 1.0, "")?;
-        chk("bearing_radius", self.radius, 0.0, 1.0, "m")?;
-        chk("bearing_load", self.load, 0.0, 1e5, "N")?;
-        if !(self.smoothing_speed.is_finite() && self.smoothing_speed > 0.0 && self.smoothing_speed <= 10.0) {
-            return Err(format!(
-                "friction_smoothing_speed = {} rad/s is invalid: must be > 0 and <= 10 rad/s",
-                self.smoothing_speed
-            ));
-        }
-        Ok(())
     }
 }
 
@@ -84,14 +72,9 @@ pub struct FlywheelParams {
 }
 
 impl Default for FlywheelParams {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        FlywheelParams {
-            enabled: true,
-            mass: 5.0,
-            radius: 0.2,
-            gear_ratio: 0.83,
-            friction_torque: 0.005,
-        }
+        crate::dynamics::PlantParams::default().flywheel
     }
 }
 
@@ -103,19 +86,5 @@ impl FlywheelParams {
     /// Inertia referred to the crank, `I_f / R^2` (eq. 5.11 with h = 1).
     pub fn referred_inertia(&self) -> f64 {
         self.inertia() / (self.gear_ratio * self.gear_ratio)
-    }
-    pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: f64, hi: f64, unit: &str| fmi2_export::check::above(name, v, 0.0, hi, unit);
-        pos("flywheel_mass", self.mass, 1000.0, "kg")?;
-        pos("flywheel_radius", self.radius, 5.0, "m")?;
-        pos("gear_ratio", self.gear_ratio, 100.0, "")?;
-        if !(self.gear_ratio >= 0.01) {
-            return Err(format!("gear_ratio = {} is invalid: allowed range [0.01, 100]", self.gear_ratio));
-        }
-        let (name, v) = ("flywheel_friction_torque", self.friction_torque);
-        if !(v.is_finite() && (0.0..=1e4).contains(&v)) {
-            return Err(format!("{name} = {v} N.m is invalid: allowed range [0, 10000] N.m"));
-        }
-        Ok(())
     }
 }

@@ -30,7 +30,8 @@ use crate::kinematics::{Geometry, LegKinematics, Pose};
 use crate::passive::PassiveParams;
 use serde::{Deserialize, Serialize};
 
-/// Everything the plant needs, copied at initialisation.
+/// Everything the plant needs, copied at initialisation. `Default` = the start values
+/// declared in [`crate::fmu`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
     pub geometry: Geometry,
@@ -53,47 +54,11 @@ pub struct PlantParams {
     pub integrator_order: Order,
 }
 
-impl Default for PlantParams {
-    fn default() -> Self {
-        PlantParams {
-            geometry: Geometry::default(),
-            passive: PassiveParams::default(),
-            bearing: BearingParams::default(),
-            flywheel: FlywheelParams::default(),
-            clutch: ClutchParams::default(),
-            gravity: 9.81,
-            drive_mode: false,
-            drive_cadence: 35.0 * std::f64::consts::PI / 30.0,
-            initial_crank_angle: 110f64.to_radians(),
-            initial_crank_speed: 0.0,
-            initial_flywheel_speed: 0.0,
-            max_internal_step: 0.001,
-            integrator_order: Order::Dp5,
-        }
-    }
-}
-
 impl PlantParams {
+    /// The rules across parameters: the clutch currents and the reachable geometry (each
+    /// parameter's own range is declared in [`crate::fmu`] and checked by the FMI glue).
     pub fn validate(&self) -> Result<(), String> {
-        self.passive.validate()?;
-        self.bearing.validate()?;
-        self.flywheel.validate()?;
         self.clutch.validate()?;
-        let fin = fmi2_export::check::in_range;
-        fin("gravity", self.gravity, 0.0, 100.0, "m/s2")?;
-        fin("drive_cadence", self.drive_cadence, -100.0, 100.0, "rad/s")?;
-        fin("initial_crank_angle", self.initial_crank_angle, -1e3, 1e3, "rad")?;
-        fin("initial_crank_speed", self.initial_crank_speed, -100.0, 100.0, "rad/s")?;
-        fin("initial_flywheel_speed", self.initial_flywheel_speed, -1000.0, 1000.0, "rad/s")?;
-        if !(self.max_internal_step.is_finite()
-            && self.max_internal_step >= 1e-6
-            && self.max_internal_step <= 0.1)
-        {
-            return Err(format!(
-                "max_internal_step = {} s is invalid: allowed range [1e-6, 0.1] s",
-                self.max_internal_step
-            ));
-        }
         self.geometry.validate()
     }
 }

@@ -8,27 +8,19 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Internal integrator (FMU parameter `integrator_order`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Order {
-    /// Classic 4th-order Runge-Kutta (4 stages).
-    Rk4,
-    /// Dormand-Prince 5th-order solution used at a fixed step (6 stages; the default).
+fmi2_export::modes! {
+    /// Internal integrator (FMU parameter `integrator_order`).
     ///
     /// A 4th-order method changes by asymptotically exactly 1/16 when the step is halved, so
     /// "less than 1/16" (the convergence check) holds for RK4 only by the sign of its
     /// 5th-order error term (measured here: 0.0624 with damping, 0.0636-0.0651 without).
     /// The 5th-order default meets it with margin (about 1/32) for 1.5 times the work.
-    Dp5,
-}
-
-impl fmi2_export::Bind<i32> for Order {
-    fn bind(i: i32) -> Result<Self, String> {
-        match i {
-            4 => Ok(Order::Rk4),
-            5 => Ok(Order::Dp5),
-            _ => Err("allowed 4 (classic RK4), 5 (Dormand-Prince 5th order)".into()),
-        }
+    #[derive(Serialize, Deserialize)]
+    pub enum Order {
+        /// classic 4th-order Runge-Kutta, 4 stages
+        Rk4 = 4 => "rk4",
+        /// Dormand-Prince 5th order at a fixed step, 6 stages
+        Dp5 = 5 => "dp5",
     }
 }
 

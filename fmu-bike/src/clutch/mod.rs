@@ -56,22 +56,16 @@ mod switching;
 use crate::dynamics::Plant;
 use serde::{Deserialize, Serialize};
 
-/// Clutch model (FMU parameter `clutch_model`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ClutchModel {
-    Rigid,
-    Friction,
-    Electromagnetic,
-}
-
-impl fmi2_export::Bind<i32> for ClutchModel {
-    fn bind(i: i32) -> Result<Self, String> {
-        match i {
-            0 => Ok(ClutchModel::Rigid),
-            1 => Ok(ClutchModel::Friction),
-            2 => Ok(ClutchModel::Electromagnetic),
-            _ => Err("allowed 0 (rigid), 1 (friction), 2 (electromagnetic)".into()),
-        }
+fmi2_export::modes! {
+    /// Clutch model (FMU parameter `clutch_model`; module docs).
+    #[derive(Serialize, Deserialize)]
+    pub enum ClutchModel {
+        /// the thesis's momentum-conserving lock
+        Rigid = 0 => "rigid",
+        /// first-order lag, torque capacity, slip
+        Friction = 1 => "friction",
+        /// coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet
+        Electromagnetic = 2 => "electromagnetic",
     }
 }
 
@@ -94,15 +88,9 @@ pub struct ClutchParams {
 }
 
 impl Default for ClutchParams {
+    /// The declared start values ([`crate::fmu`]).
     fn default() -> Self {
-        ClutchParams {
-            clutch_model: ClutchModel::Electromagnetic,
-            clutch_torque_capacity: 10.0,
-            clutch_time_constant: 0.02,
-            clutch_release_time_constant: 0.03,
-            clutch_pull_in_current: 0.5,
-            clutch_drop_out_current: 0.25,
-        }
+        crate::dynamics::PlantParams::default().clutch
     }
 }
 
@@ -126,19 +114,14 @@ impl ClutchParams {
         }
     }
 
+    /// The armature drops out at or below the current it pulls in at (each parameter's own
+    /// range is declared in [`crate::fmu`] and checked by the FMI glue).
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: f64, hi: f64, unit: &str| fmi2_export::check::above(name, v, 0.0, hi, unit);
-        pos("clutch_time_constant", self.clutch_time_constant, 100.0, "s")?;
-        pos("clutch_release_time_constant", self.clutch_release_time_constant, 100.0, "s")?;
         let (up, down) = (self.clutch_pull_in_current, self.clutch_drop_out_current);
-        if !(up > 0.0 && up < 1.0 && down > 0.0 && down <= up) {
+        if !(down <= up) {
             return Err(format!(
-                "clutch_pull_in_current = {up} and clutch_drop_out_current = {down} are invalid: need 0 < drop-out <= pull-in < 1"
+                "clutch_pull_in_current = {up} and clutch_drop_out_current = {down} are invalid: need drop-out <= pull-in"
             ));
-        }
-        let (name, v) = ("clutch_torque_capacity", self.clutch_torque_capacity);
-        if !(v.is_finite() && (0.0..=1e4).contains(&v)) {
-            return Err(format!("{name} = {v} N.m is invalid: allowed range [0, 10000] N.m"));
         }
         Ok(())
     }
