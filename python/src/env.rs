@@ -9,9 +9,10 @@
 //! per FMU per process) and have their own instances.
 
 use crate::{build_options, err, settings_from};
-use fescycle::scenario::{ParameterDecl, Scenario, VarRef};
+use fescycle::scenario::Scenario;
+use fescycle::values::{Override, VarRef};
+use fescycle::Location;
 use fescycle::system::System;
-use fescycle_experiments::experiment;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -43,25 +44,20 @@ pub struct VecEnv {
     pool: rayon::ThreadPool,
 }
 
-fn var_ref(name: &str, what: &str) -> PyResult<VarRef> {
-    match name.split_once('.') {
-        Some((i, v)) if !i.is_empty() && !v.is_empty() && !v.contains('.') => {
-            Ok(VarRef { instance: i.to_string(), variable: v.to_string(), at: Default::default() })
-        }
-        _ => Err(err(format!("{what} \"{name}\" is not instance.variable"))),
-    }
+/// `name` (the `k`-th of the `what` list, `actions` or `observations`) as `instance.variable`
+/// of one of the scenario's instances.
+fn var_ref(s: &Scenario, name: &str, what: &str, k: usize) -> PyResult<VarRef> {
+    s.var_ref(name, Location { key: format!("{what}[{k}]"), ..Location::default() }).map_err(err)
 }
 
 impl VecEnv {
     /// The scenario's parameters with `overrides` (`instance.variable` -> value) applied.
-    fn parameters_with(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Vec<ParameterDecl>> {
+    fn parameters_with(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Vec<Override>> {
         let settings = settings_from(&self.scenario, overrides, "<reset overrides>")?;
-        if let Some(st) = settings.iter().find(|st| self.actions.iter().any(|a| a.split_once('.') == Some((st.instance.as_str(), st.variable.as_str())))) {
-            return Err(err(format!("reset overrides: {}.{} is an action; set it through step()", st.instance, st.variable)));
+        if let Some(st) = settings.iter().find(|st| self.scenario.external.iter().any(|a| a.is(&st.target))) {
+            return Err(err(format!("reset overrides: {} is an action; set it through step()", st.target)));
         }
-        let mut params = self.scenario.parameters.clone();
-        experiment::apply_to(&mut params, &settings);
-        Ok(params)
+        Ok(self.scenario.parameters_with(&settings))
     }
 
     /// `f` on every item, in parallel on the pool, or inline (no hand-off to the pool's
@@ -130,20 +126,14 @@ impl VecEnv {
                 s.steps, s.stop_time, s.step
             )));
         }
-        for a in &actions {
-            let r = var_ref(a, "action")?;
-            if s.instance_index(&r.instance).is_none() {
-                return Err(err(format!("action \"{a}\": no instance '{}' in the scenario", r.instance)));
-            }
+        for (k, a) in actions.iter().enumerate() {
+            let r = var_ref(&s, a, "actions", k)?;
             s.connections.retain(|c| !(c.to.instance == r.instance && c.to.variable == r.variable));
             s.external.push(r);
         }
-        for o in &observations {
-            let r = var_ref(o, "observation")?;
-            if s.instance_index(&r.instance).is_none() {
-                return Err(err(format!("observation \"{o}\": no instance '{}' in the scenario", r.instance)));
-            }
-            if !s.record.variables.iter().any(|v| v.instance == r.instance && v.variable == r.variable) {
+        for (k, o) in observations.iter().enumerate() {
+            let r = var_ref(&s, o, "observations", k)?;
+            if !s.record.variables.iter().any(|v| v.is(&r)) {
                 s.record.variables.push(r);
             }
         }
@@ -217,7 +207,7 @@ impl VecEnv {
             }
         }
         let count = picked.len();
-        let params: Vec<Vec<ParameterDecl>> = match overrides {
+        let params: Vec<Vec<Override>> = match overrides {
             None => vec![self.scenario.parameters.clone()],
             Some(o) if o.is_none() => vec![self.scenario.parameters.clone()],
             Some(o) => match o.cast::<PyDict>() {

@@ -17,17 +17,18 @@ mod env;
 
 use fescycle::paths;
 use fescycle::run::{run_system, RunOptions};
-use fescycle::scenario::{ParamValue, Scenario};
+use fescycle::scenario::Scenario;
+use fescycle::values::{Override, ParamValue};
 use fescycle::system::{BuildOptions, System};
 use fescycle_experiments::batch::{self, BatchOptions};
 use fescycle_experiments::eval::{Evaluator, Outcome, Worker};
-use fescycle_experiments::experiment::{self, Experiment, Kind, OptimizeSpec, Point, Setting, SweepSpec};
+use fescycle_experiments::experiment::{self, Experiment, Kind, OptimizeSpec, Point, SweepSpec};
 use fescycle_experiments::optimize::{self, OptimizeOptions};
 use fescycle_experiments::sweep;
 use pyo3::exceptions::{PyException, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Duration;
@@ -91,8 +92,8 @@ fn on_main_thread(py: Python<'_>) -> bool {
     check().unwrap_or(true)
 }
 
-/// A Python value as a parameter value: bool, int, float, or text (`"35 rpm"`, `"true"`, a
-/// String parameter's value), as a scenario file or a sets file would write it.
+/// A Python value as a parameter value: bool, int, float, or a string read as a sets file's
+/// cell is ([`ParamValue::from_text`]: `"35 rpm"`, `"true"`, an item's name, a String value).
 fn param_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
     if v.is_instance_of::<PyBool>() {
         return Ok(ParamValue::Boolean(v.extract()?));
@@ -108,7 +109,7 @@ fn param_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
     }
     if v.is_instance_of::<PyString>() {
         let s: String = v.extract()?;
-        return Ok(batch::cell_value(&s));
+        return Ok(ParamValue::from_text(&s));
     }
     // numpy scalars and other numbers
     if let Ok(x) = v.extract::<f64>() {
@@ -133,14 +134,14 @@ fn load_scenario(scenario: &str) -> fescycle::Result<Scenario> {
 }
 
 /// `overrides` (`instance.variable` -> value) read and resolved against `scenario` as
-/// settings; `origin` names them in messages (`<overrides>`).
-fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &str) -> PyResult<Vec<Setting>> {
-    let origin = Path::new(origin);
+/// overrides ([`Scenario::override_of`]); `origin` names them in messages (`<overrides>`).
+fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &str) -> PyResult<Vec<Override>> {
     let mut settings = Vec::new();
     for (k, v) in overrides.iter() {
         let name: String = k.extract().map_err(|_| PyTypeError::new_err("override names must be strings \"instance.variable\""))?;
         let value = param_value(&name, &v)?;
-        settings.push(batch::override_setting(scenario, &name, value, origin).map_err(err)?);
+        let at = fescycle::Location { file: PathBuf::from(origin), line: 0, key: name.clone() };
+        settings.push(scenario.override_of(&name, value, at).map_err(err)?);
     }
     Ok(settings)
 }
@@ -149,7 +150,7 @@ fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &st
 fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>) -> PyResult<Scenario> {
     let mut s = load_scenario(scenario).map_err(err)?;
     let settings = settings_from(&s, overrides, "<overrides>")?;
-    experiment::apply(&mut s, &settings);
+    s.apply(&settings);
     if let Some(t) = stop_time {
         s.set_stop_time(t).map_err(err)?;
     }
@@ -307,7 +308,7 @@ impl SweepPlan {
         if check {
             // the base, then the first point (every swept variable resolved, its first value's
             // unit checked): what can be known before running, at the cost of two builds
-            let first: Vec<Vec<Setting>> = points.first().map(|p| p.settings.clone()).into_iter().collect();
+            let first: Vec<Vec<Override>> = points.first().map(|p| p.settings.clone()).into_iter().collect();
             py.detach(|| exp.validate(&build, &first)).map_err(err)?;
         }
         let metric_cols = experiment::metric_columns(&exp.base);
@@ -456,7 +457,7 @@ impl Problem {
             let ev = Evaluator { experiment: &self.experiment, build: self.build.clone(), keep_runs: None, stop: Some(stop) };
             let mut out = Vec::with_capacity(xs.len());
             for x in &xs {
-                let settings: Vec<Setting> = self.spec.variables.iter().zip(x).map(|(v, &x)| v.setting(x)).collect();
+                let settings: Vec<Override> = self.spec.variables.iter().zip(x).map(|(v, &x)| v.setting(x)).collect();
                 let o: Outcome = ev.evaluate(&mut worker, "", &settings);
                 if o.interrupted {
                     return None;

@@ -50,9 +50,9 @@ fn each_set_is_a_row_and_a_bad_set_does_not_stop_the_batch() {
     // set b equals a single run of the scenario with those values
     let m = h.iter().position(|c| c == "mean_cadence_rpm").unwrap();
     let mut s = fescycle::scenario::Scenario::from_file(&common::example_path()).unwrap();
-    let set = |i: &str, v: &str, value| fescycle_experiments::experiment::Setting { instance: i.into(), variable: v.into(), value, at: Default::default() };
-    use fescycle::scenario::ParamValue::Real;
-    fescycle_experiments::experiment::apply(&mut s, &[set("bike", "gear_ratio", Real(0.83, None)), set("controller", "push_end", Real(140.0, Some("deg".into())))]);
+    let set = |name: &str, value| fescycle::values::Override::new(name.parse().unwrap(), value);
+    use fescycle::values::ParamValue::Real;
+    s.apply(&[set("bike.gear_ratio", Real(0.83, None)), set("controller.push_end", Real(140.0, Some("deg".into())))]);
     let build = fescycle::system::BuildOptions { metrics: true, ..common::opts(false) };
     let single = fescycle::run::run(&s, &fescycle::run::RunOptions { out_dir: d.path().join("single"), build }, None, &()).unwrap();
     let want = single.summary.metrics["mean_cadence_rpm"].as_f64().unwrap();
@@ -79,7 +79,7 @@ fn bad_sets_files_are_refused_before_any_work() {
     for (text, want) in [
         ("", "the sets file is empty"),
         ("bike.gear_ratio\n", "has a header but no set"),
-        ("bik.gear_ratio\n0.8\n", "column \"bik.gear_ratio\": no instance 'bik' in the scenario"),
+        ("bik.gear_ratio\n0.8\n", "sets.csv:1: key `bik.gear_ratio`: no instance 'bik' in the scenario"),
         ("gear_ratio\n0.8\n", "is not instance.variable"),
         ("bike.gear_ration\n0.8\n", "unknown variable 'gear_ration'"),
         ("controller.push_end\n130 kg\n", "push_end"),

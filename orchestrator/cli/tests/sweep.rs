@@ -242,12 +242,10 @@ fn a_tuned_sweep_reports_each_point_at_its_own_optimum() {
         let x: Vec<f64> = [k4, pe].iter().map(|&c| row[c].parse().unwrap()).collect();
         assert!((60.0..=250.0).contains(&x[0]) && (120.0..=160.0).contains(&x[1]), "{x:?}");
         // the point's metrics are a run at its tuned values
-        let mut settings = vec![fescycle_experiments::experiment::Setting {
-            instance: "bike".into(),
-            variable: "crank_x".into(),
-            value: fescycle::scenario::ParamValue::Real(row[1].parse().unwrap(), None),
-            at: Default::default(),
-        }];
+        let mut settings = vec![fescycle::values::Override::new(
+            "bike.crank_x".parse().unwrap(),
+            fescycle::values::ParamValue::Real(row[1].parse().unwrap(), None),
+        )];
         settings.extend(tune.variables.iter().zip(&x).map(|(v, &x)| v.setting(x)));
         let mut sys = fescycle::system::System::build(&e.scenario_for(&settings), &b).unwrap();
         let o = fescycle::run::run_system(&mut sys, &fescycle::run::RunOptions { out_dir: d.path().join(format!("check{}", &row[0])), build: b.clone() }, None, &()).unwrap();

@@ -1,13 +1,14 @@
 //! The one error type of the fescycle core (the experiments and the CLI use it too).
 //!
-//! Every message names what it is about: the file (and, for scenario files, the line and the
-//! key), the instance, the variable and the value. Failed FMU calls quote the FMU's own log
+//! Every message names what it is about: the file (and, for what a person wrote, the line and
+//! the key), the instance, the variable and the value. Failed FMU calls quote the FMU's own log
 //! lines, since that is where an FMU says *why*.
 
 use std::fmt;
 use std::path::PathBuf;
 
-/// Where in a scenario file something was written: `file:line`, and the key.
+/// Where something was written: `file:line` and the key (of a scenario, experiment, parameter
+/// or SSP file; the column of a sets file; the name of a program's override).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Location {
     pub file: PathBuf,
@@ -66,12 +67,15 @@ pub enum Error {
     #[error(transparent)]
     Fmu(#[from] fmi2_import::Error),
 
-    /// Scenario syntax: a TOML error, an unknown key, a value of the wrong type or range.
+    /// What a person wrote that cannot be used: in a scenario, experiment, parameter, sets or
+    /// SSP file, or a program's override (a TOML error, an unknown key, a value of the wrong
+    /// type or range, times that are not a whole number of steps, an input that cannot be
+    /// driven as asked). `at` names the file, the line and the key.
     #[error("{at}{message}")]
-    Scenario { at: Location, message: String },
+    Invalid { at: Location, message: String },
 
     /// A name that is not one of the scenario's `[instances]`.
-    #[error("{at}unknown instance '{instance}' (the scenario's [instances] are: {known})")]
+    #[error("{at}no instance '{instance}' in the scenario (its instances: {known})")]
     UnknownInstance { at: Location, instance: String, known: String },
 
     /// A variable that the instance's modelDescription does not declare.
@@ -124,8 +128,9 @@ pub enum Error {
     #[error("interrupted at t = {time} s")]
     Interrupted { time: f64 },
 
-    /// A data file for an analysis tool (fit data, sweep or experiment definition) that cannot
-    /// be used; the message names the file, row, column or key.
+    /// A data file an analysis tool reads or resumes (fit data, a sweep or evaluations table,
+    /// a checkpoint, a results file to plot) that cannot be used; the message names the file,
+    /// row and column. What a person wrote to describe the work is [`Error::Invalid`].
     #[error("{message}")]
     Data { message: String },
 

@@ -5,6 +5,10 @@
 //! - [`error`]: the one error type, every message naming file, line, key, instance, value;
 //! - [`paths`]: where FMUs and the shipped scenarios are found (flag, environment, workspace);
 //! - [`progress`]: how long work reports its progress;
+//! - [`toml_file`]: TOML files people write: where each value was written (file, line, table
+//!   and key), ordered tables, the keys a file's shape accepts;
+//! - [`values`]: the one way in for a value: `instance.variable`, parameter values (from TOML
+//!   or text), overrides, the whole-number-of-steps check;
 //! - [`scenario`]: scenario files (TOML), parsed and checked without the models;
 //! - [`linked`]: the monolithic path: the model crates linked directly behind the same
 //!   [`fmi2_import::Slave`] trait as an imported FMU;
@@ -36,6 +40,8 @@ pub mod run;
 pub mod scenario;
 pub mod system;
 pub mod ssp;
+pub mod toml_file;
+pub mod values;
 
 pub use error::{Error, Location, Result};
 pub use fmi2_export::Num;

@@ -86,7 +86,7 @@ fn unknown_instance() {
     let line = line_of(&text, "muscle_middle");
     let e = build_error(d.path(), &text);
     assert!(
-        e.ends_with(&format!("t.toml:{line}: key `connections[1].to`: unknown instance 'muscle_middle' (the scenario's [instances] are: controller, muscle_right, muscle_left, bike)")),
+        e.ends_with(&format!("t.toml:{line}: key `connections[1].to`: no instance 'muscle_middle' in the scenario (its instances: controller, muscle_right, muscle_left, bike)")),
         "{e}"
     );
 }

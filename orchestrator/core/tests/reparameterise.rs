@@ -6,7 +6,8 @@
 #[allow(dead_code)]
 mod common;
 use common::*;
-use fescycle::scenario::{ParamValue, ParameterDecl, Scenario, VarRef};
+use fescycle::scenario::Scenario;
+use fescycle::values::{Override, ParamValue, VarRef};
 use fescycle::system::{RunControl, System};
 
 fn example() -> Scenario {
@@ -15,18 +16,13 @@ fn example() -> Scenario {
     s
 }
 
-fn with(s: &Scenario, extra: &[(&str, &str, ParamValue)]) -> Vec<ParameterDecl> {
-    let mut p = s.parameters.clone();
-    for (inst, var, v) in extra {
-        p.retain(|d| !(d.target.instance == *inst && d.target.variable == *var));
-        let at = s.parameters.first().map(|d| d.value_at.clone()).unwrap_or_default();
-        p.push(ParameterDecl {
-            target: VarRef { instance: inst.to_string(), variable: var.to_string(), at: at.clone() },
-            value: v.clone(),
-            value_at: at,
-        });
-    }
-    p
+fn with(s: &Scenario, extra: &[(&str, &str, ParamValue)]) -> Vec<Override> {
+    let at = s.parameters.first().map(|d| d.at.clone()).unwrap_or_default();
+    let extra: Vec<Override> = extra
+        .iter()
+        .map(|(inst, var, v)| Override::new(VarRef { instance: inst.to_string(), variable: var.to_string(), at: at.clone() }, v.clone()))
+        .collect();
+    s.parameters_with(&extra)
 }
 
 fn run(sys: &mut System) -> Memory {
@@ -35,7 +31,7 @@ fn run(sys: &mut System) -> Memory {
     m
 }
 
-fn fresh(s: &Scenario, params: &[ParameterDecl], monolithic: bool) -> Memory {
+fn fresh(s: &Scenario, params: &[Override], monolithic: bool) -> Memory {
     let mut s = s.clone();
     s.parameters = params.to_vec();
     run(&mut System::build(&s, &opts(monolithic)).unwrap())

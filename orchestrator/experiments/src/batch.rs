@@ -5,9 +5,10 @@
 //!
 //! **The sets file.** A header of `instance.variable` columns (and optionally an `id`
 //! column: unique, non-empty; without it a set's id is its data row number, 1-based). Cells
-//! are written as in scenario files: numbers, `true`/`false`, text, and numbers with a unit
-//! (`"35 rpm"`, `"120 deg"`), converted with the FMU's declared units. An empty cell leaves
-//! the variable at the scenario's value for that set.
+//! are read as text values ([`ParamValue::from_text`]): numbers, `true`/`false`, text
+//! (an enumeration item's name, a String value) and numbers with a unit (`"35 rpm"`,
+//! `"120 deg"`), converted with the FMU's declared units. An empty cell leaves the variable
+//! at the scenario's value for that set.
 //!
 //! **Checked before any work starts:** the file reads as CSV, has a header and at least one
 //! row, names no column twice, every column names an instance of the scenario and one of its
@@ -21,12 +22,13 @@
 //! cut off first) and runs only the sets whose id is not in it yet; a file with other
 //! columns is refused, never overwritten.
 
-use crate::eval::{evaluate_streamed, Evaluator, Outcome, Worker};
-use crate::experiment::{self, number_cell, Experiment, Kind, Setting, SweepSpec};
+use crate::eval::{evaluate_streamed, Evaluator, Outcome, Summary, Worker};
+use crate::experiment::{self, number_cell, Experiment, Kind, SweepSpec};
 use fescycle::error::Location;
 use fescycle::progress::Progress;
-use fescycle::scenario::{ParamValue, Scenario};
+use fescycle::scenario::Scenario;
 use fescycle::system::{BuildOptions, System};
+use fescycle::values::{Override, ParamValue, VarRef};
 use fescycle::{Error, Result};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -42,24 +44,13 @@ pub struct BatchOptions {
     pub build: BuildOptions,
 }
 
-/// What [`run_batch`] did.
-#[derive(Clone, Debug)]
-pub struct BatchSummary {
-    pub total: usize,
-    pub skipped: usize,
-    pub ran: usize,
-    pub failed: usize,
-    pub interrupted: bool,
-    pub wall_time_s: f64,
-}
-
 /// One set of the sets file.
 #[derive(Clone, Debug)]
 pub struct Set {
     pub id: String,
     /// The cells as written, one per parameter column.
     pub cells: Vec<String>,
-    pub settings: Vec<Setting>,
+    pub settings: Vec<Override>,
 }
 
 /// The sets file, parsed and checked against the scenario's instances.
@@ -70,56 +61,9 @@ pub struct Sets {
     pub sets: Vec<Set>,
 }
 
+/// An error in the sets file (or a batch table to resume) at `line` (0: the whole file).
 fn bad(path: &Path, line: usize, message: impl std::fmt::Display) -> Error {
-    if line > 0 {
-        Error::Data { message: format!("{}:{line}: {message}", path.display()) }
-    } else {
-        Error::Data { message: format!("{}: {message}", path.display()) }
-    }
-}
-
-/// `instance.variable` split, its instance checked against the scenario; the error says why
-/// not (`"\"x.y\": no instance 'x' in the scenario (its instances: ...)"`).
-fn target<'a>(scenario: &Scenario, name: &'a str) -> std::result::Result<(&'a str, &'a str), String> {
-    let Some((inst, var)) = name.split_once('.').filter(|(i, v)| !i.is_empty() && !v.is_empty() && !v.contains('.')) else {
-        return Err(format!("\"{name}\" is not instance.variable"));
-    };
-    if scenario.instance_index(inst).is_none() {
-        let known: Vec<&str> = scenario.instances.iter().map(|i| i.name.as_str()).collect();
-        return Err(format!("\"{name}\": no instance '{inst}' in the scenario (its instances: {})", known.join(", ")));
-    }
-    Ok((inst, var))
-}
-
-/// One override `instance.variable = value` of `scenario`, given by a program (the Python
-/// package's `fescycle.run(scenario, **overrides)`): the instance is checked here, the
-/// variable and the value's unit when the system is built (messages name `key`).
-pub fn override_setting(scenario: &Scenario, name: &str, value: ParamValue, origin: &Path) -> Result<Setting> {
-    let (inst, var) = target(scenario, name).map_err(|why| Error::Data { message: format!("override {why}") })?;
-    Ok(Setting {
-        instance: inst.to_string(),
-        variable: var.to_string(),
-        value,
-        at: Location { file: origin.to_path_buf(), line: 0, key: name.to_string() },
-    })
-}
-
-/// A cell as a parameter value: a boolean, an integer, a number, else text (a number with a
-/// unit or a String value, decided by the variable's type when the system is built).
-pub fn cell_value(cell: &str) -> ParamValue {
-    let c = cell.trim();
-    match c {
-        "true" => return ParamValue::Boolean(true),
-        "false" => return ParamValue::Boolean(false),
-        _ => {}
-    }
-    if let Ok(k) = c.parse::<i64>() {
-        return ParamValue::Integer(k);
-    }
-    match c.parse::<f64>() {
-        Ok(x) => ParamValue::Real(x, None),
-        Err(_) => ParamValue::Text(c.to_string()),
-    }
+    Error::Invalid { at: Location { file: path.to_path_buf(), line, key: String::new() }, message: message.to_string() }
 }
 
 impl Sets {
@@ -143,12 +87,12 @@ impl Sets {
             if Some(k) == id_col {
                 continue;
             }
-            let (inst, var) = target(scenario, h).map_err(|why| bad(path, 1, format!("column {why}")))?;
+            let target = scenario.var_ref(h, Location { file: path.to_path_buf(), line: 1, key: h.clone() })?;
             if columns.contains(h) {
                 return Err(bad(path, 1, format!("column \"{h}\" appears twice")));
             }
             columns.push(h.clone());
-            targets.push((k, inst.to_string(), var.to_string()));
+            targets.push((k, target));
         }
         if columns.is_empty() {
             return Err(bad(path, 1, "no parameter column (instance.variable) in the header"));
@@ -173,18 +117,14 @@ impl Sets {
             }
             let mut cells = Vec::new();
             let mut settings = Vec::new();
-            for (k, inst, var) in &targets {
+            for (k, target) in &targets {
                 let cell = rec[*k].trim();
                 cells.push(cell.to_string());
                 if cell.is_empty() {
                     continue;
                 }
-                settings.push(Setting {
-                    instance: inst.clone(),
-                    variable: var.clone(),
-                    value: cell_value(cell),
-                    at: Location { file: path.to_path_buf(), line, key: header[*k].clone() },
-                });
+                let target = VarRef { at: Location { line, ..target.at.clone() }, ..target.clone() };
+                settings.push(Override::new(target, ParamValue::from_text(cell)));
             }
             sets.push(Set { id, cells, settings });
         }
@@ -254,7 +194,7 @@ fn row(set: &Set, o: &Outcome, metric_cols: &[String]) -> Vec<String> {
 }
 
 /// Run (or resume) a batch; `progress` counts sets.
-pub fn run_batch(scenario: &Scenario, opts: &BatchOptions, stop: Option<&AtomicBool>, progress: &dyn Progress) -> Result<BatchSummary> {
+pub fn run_batch(scenario: &Scenario, opts: &BatchOptions, stop: Option<&AtomicBool>, progress: &dyn Progress) -> Result<Summary> {
     let started = Instant::now();
     let sets = Sets::from_file(&opts.params, scenario)?;
     check(scenario, &sets, &BuildOptions { metrics: true, ..opts.build.clone() })?;
@@ -278,29 +218,27 @@ pub fn run_batch(scenario: &Scenario, opts: &BatchOptions, stop: Option<&AtomicB
     let exp = as_experiment(scenario);
     let ev = Evaluator { experiment: &exp, build: opts.build.clone(), keep_runs: None, stop };
     let pool = crate::pool(opts.jobs)?;
-    let (mut ran, mut failed, mut interrupted) = (0, 0, false);
+    let mut summary = Summary::new(out, sets.sets.len(), sets.sets.len() - todo.len());
     let mut write_result: Result<()> = Ok(());
     let evaluate = |worker: &mut Worker, set: &&Set| ev.evaluate(worker, &set.id, &set.settings);
     evaluate_streamed(&pool, &todo, stop, evaluate, |k, o: Outcome| {
         if o.interrupted {
-            interrupted = true;
+            summary.interrupted = true;
             return;
         }
         if write_result.is_err() {
             return;
         }
-        ran += 1;
-        if o.error.is_some() {
-            failed += 1;
-        }
+        summary.count(&o);
         write_result = w
             .write_record(row(todo[k], &o, &metric_cols))
             .map_err(csv_err)
             .and_then(|_| w.flush().map_err(|e| Error::io(out, "write the batch results", e)));
-        progress.set(ran as u64, &format_args!("{} {}", todo[k].id, if o.error.is_some() { "failed" } else { "ok" }));
+        progress.set(summary.ran as u64, &format_args!("{} {}", todo[k].id, if o.error.is_some() { "failed" } else { "ok" }));
     });
     progress.finish();
     write_result?;
-    interrupted |= stop.is_some_and(|s| s.load(Ordering::Relaxed));
-    Ok(BatchSummary { total: sets.sets.len(), skipped: sets.sets.len() - todo.len(), ran, failed, interrupted, wall_time_s: started.elapsed().as_secs_f64() })
+    summary.interrupted |= stop.is_some_and(|s| s.load(Ordering::Relaxed));
+    summary.wall_time_s = started.elapsed().as_secs_f64();
+    Ok(summary)
 }

@@ -29,7 +29,7 @@
 use fescycle::observe::{Column, LastSample, Observer};
 use fescycle::paths;
 use fescycle::run::{run_system, RunOptions};
-use fescycle::scenario::{ParamValue, ParameterDecl, Scenario, VarRef};
+use fescycle::scenario::{Override, ParamValue, Scenario, VarRef};
 use fescycle::system::{BuildOptions, RunControl, System};
 use fescycle::{Error, Result};
 use fmi2_import::ModelInfo;
@@ -386,7 +386,7 @@ struct Replay {
     scenario: Scenario,
     scenario_file: PathBuf,
     inputs: Vec<String>,
-    params: Vec<ParameterDecl>,
+    params: Vec<Override>,
     timing: Timing,
     /// Final values of `outputs`, replayed and in the co-simulation.
     final_values: Vec<f64>,
@@ -441,7 +441,7 @@ fn replay(args: &Options, scenario: &Scenario, inst: &str, fmu_dir: &Path, outpu
     }
     std::fs::write(&csv, text).map_err(|e| Error::io(&csv, "write the recorded inputs", e))?;
 
-    let params: Vec<ParameterDecl> =
+    let params: Vec<Override> =
         scenario.parameters.iter().filter(|p| p.target.instance == inst).cloned().collect();
     let mut doc = toml::Table::new();
     doc.insert("name".into(), format!("bench: {inst} alone with recorded inputs").into());
@@ -517,7 +517,7 @@ fn single_bike(args: &Options, scenario: &Scenario, fmu_dir: &Path) -> Result<Va
     let r = replay(args, scenario, &bike, fmu_dir, &outputs)?;
     let (bike_fmu, csv_path, replay, ours, ours_final, cosim_final) =
         (r.fmu, r.csv, r.scenario, r.timing, r.final_values, r.cosim_final);
-    let bike_params: Vec<&ParameterDecl> = r.params.iter().collect();
+    let bike_params: Vec<&Override> = r.params.iter().collect();
     let steps = replay.steps;
     let seconds = steps as f64 * replay.step;
 

@@ -9,7 +9,8 @@
 //! the previous one is only reset. A failed point drops the worker's system (the next point
 //! builds afresh), so a failure never leaks into another point.
 
-use super::experiment::{Experiment, Setting};
+use super::experiment::Experiment;
+use fescycle::values::Override;
 use fescycle::{Error, Result};
 use fescycle::observe::{Observer};
 use fescycle::system::{BuildOptions, RunControl, System};
@@ -17,7 +18,7 @@ use fescycle::metrics::{Metrics, Roles};
 use fescycle::run::{run_system, RunOptions};
 use serde_json::{Map, Value};
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -47,6 +48,53 @@ impl Outcome {
     }
 }
 
+/// What a streamed evaluation of many items (a sweep's points, a batch's sets) did.
+#[derive(Clone, Debug)]
+pub struct Summary {
+    /// The table the rows were written to.
+    pub table: PathBuf,
+    /// Items in all, of which `skipped` were in the table already and `ran` were evaluated now
+    /// (`failed` of them failed).
+    pub total: usize,
+    pub skipped: usize,
+    pub ran: usize,
+    pub failed: usize,
+    /// Stopped (Ctrl-C) before every item was evaluated.
+    pub interrupted: bool,
+    pub wall_time_s: f64,
+    /// Mean system build (or reparameterisation) time per item evaluated, s.
+    pub mean_build_time_s: f64,
+}
+
+impl Summary {
+    /// Nothing evaluated yet of `total` items, `skipped` of them done already.
+    pub fn new(table: &Path, total: usize, skipped: usize) -> Summary {
+        Summary { table: table.to_path_buf(), total, skipped, ran: 0, failed: 0, interrupted: false, wall_time_s: 0.0, mean_build_time_s: 0.0 }
+    }
+
+    /// One more item evaluated.
+    pub fn count(&mut self, o: &Outcome) {
+        self.ran += 1;
+        self.failed += o.error.is_some() as usize;
+        self.mean_build_time_s += (o.build_time_s - self.mean_build_time_s) / self.ran as f64;
+    }
+
+    /// What was done, for people: `items` names the items (`"points"`), `ok` a success.
+    pub fn line(&self, items: &str, ok: &str) -> String {
+        format!(
+            "{} {items}: {} run now ({} {ok}, {} failed), {} already in the table; {:.1} s wall, {:.2} {items}/s (system build {:.1} ms each)",
+            self.total,
+            self.ran,
+            self.ran - self.failed,
+            self.failed,
+            self.skipped,
+            self.wall_time_s,
+            if self.wall_time_s > 0.0 { self.ran as f64 / self.wall_time_s } else { 0.0 },
+            self.mean_build_time_s * 1e3
+        )
+    }
+}
+
 /// Flatten a summary's metrics object.
 pub fn flatten(m: &Map<String, Value>) -> BTreeMap<String, f64> {
     let mut out = BTreeMap::new();
@@ -72,7 +120,7 @@ pub fn flatten(m: &Map<String, Value>) -> BTreeMap<String, f64> {
 /// A worker's reusable state: the last system it built and the settings it was built with.
 #[derive(Default)]
 pub struct Worker {
-    last: Option<(Vec<Setting>, System)>,
+    last: Option<(Vec<Override>, System)>,
 }
 
 /// Evaluates points of one experiment.
@@ -86,7 +134,7 @@ pub struct Evaluator<'a> {
 
 impl Evaluator<'_> {
     /// Run one point on `worker`; `id` names its directory when runs are kept.
-    pub fn evaluate(&self, worker: &mut Worker, id: &str, settings: &[Setting]) -> Outcome {
+    pub fn evaluate(&self, worker: &mut Worker, id: &str, settings: &[Override]) -> Outcome {
         let t0 = Instant::now();
         let mut out = Outcome::default();
         let same = matches!(&worker.last, Some((s, _)) if s.as_slice() == settings);

@@ -24,7 +24,8 @@
 //! The command line draws the convergence and Pareto-front figures from the returned run.
 
 use crate::eval::{Evaluator, Outcome, Worker};
-use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Setting};
+use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec};
+use fescycle::values::Override;
 use fescycle::progress::Progress;
 use fescycle::system::BuildOptions;
 use fescycle::{Error, Result};
@@ -247,7 +248,7 @@ pub fn optimize(
                                 let _ = tx.send((k, Outcome { interrupted: true, ..Outcome::default() }));
                                 return;
                             }
-                            let settings: Vec<Setting> = spec_vars.iter().zip(x).map(|(v, &x)| v.setting(x)).collect();
+                            let settings: Vec<Override> = spec_vars.iter().zip(x).map(|(v, &x)| v.setting(x)).collect();
                             let o = ev.evaluate(worker, &format!("{generation}-{k}"), &settings);
                             let _ = tx.send((k, o));
                         },
@@ -381,7 +382,7 @@ fn write_result(exp: &Experiment, spec: &OptimizeSpec, run: &Run, ev: &Evaluator
     let chosen = run.choose(spec.choose_weights.as_deref());
     // The chosen solution's full metrics: one more run (deterministic, so the same run).
     let chosen_metrics = chosen.as_ref().map(|c| {
-        let settings: Vec<Setting> = spec.variables.iter().zip(&c.x).map(|(v, &x)| v.setting(x)).collect();
+        let settings: Vec<Override> = spec.variables.iter().zip(&c.x).map(|(v, &x)| v.setting(x)).collect();
         let o = ev.evaluate(&mut Worker::default(), "chosen", &settings);
         let m: BTreeMap<String, serde_json::Value> =
             o.metrics.iter().map(|(k, v)| (k.clone(), fescycle::results::json_number(*v))).collect();

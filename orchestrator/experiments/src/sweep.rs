@@ -18,8 +18,9 @@
 //!
 //! The command line draws the figures from the table when the sweep is done.
 
-use crate::eval::{evaluate_streamed, Evaluator, Outcome, Worker};
-use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Point, Setting, SweepSpec};
+use crate::eval::{evaluate_streamed, Evaluator, Outcome, Summary, Worker};
+use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Point, SweepSpec};
+use fescycle::values::Override;
 use fescycle::progress::Progress;
 use fescycle::system::BuildOptions;
 use fescycle::{Error, Result};
@@ -44,20 +45,6 @@ pub struct SweepOptions {
     pub build: BuildOptions,
     /// Also write every point's results.csv and summary.json to `<out>/runs/<point>/`.
     pub keep_runs: bool,
-}
-
-/// What [`run_sweep`] did.
-#[derive(Clone, Debug)]
-pub struct SweepSummary {
-    pub table: PathBuf,
-    pub total: usize,
-    pub skipped: usize,
-    pub ran: usize,
-    pub failed: usize,
-    pub interrupted: bool,
-    pub wall_time_s: f64,
-    /// Mean build time per point, s.
-    pub mean_build_time_s: f64,
 }
 
 /// The table's header for a sweep.
@@ -165,7 +152,7 @@ fn tune_point(
     stop: Option<&AtomicBool>,
 ) -> (Outcome, Tuned) {
     let t0 = Instant::now();
-    let settings_for = |x: &[f64]| -> Vec<Setting> {
+    let settings_for = |x: &[f64]| -> Vec<Override> {
         let mut s = point.settings.clone();
         s.extend(tune.variables.iter().zip(x).map(|(v, &x)| v.setting(x)));
         s
@@ -267,7 +254,7 @@ pub fn run_sweep(
     opts: &SweepOptions,
     stop: Option<&AtomicBool>,
     progress: &dyn Progress,
-) -> Result<SweepSummary> {
+) -> Result<Summary> {
     let Kind::Sweep(spec) = &exp.kind else {
         return Err(Error::Tool { what: "sweep", message: "not a sweep experiment".into() });
     };
@@ -317,45 +304,30 @@ pub fn run_sweep(
     let ev = Evaluator { experiment: exp, build: opts.build.clone(), keep_runs, stop };
     let inner = Evaluator { experiment: exp, build: opts.build.clone(), keep_runs: None, stop };
     let pool = crate::pool(opts.jobs)?;
-    let mut ran = 0;
-    let mut failed = 0;
-    let mut interrupted = false;
-    let mut build_time = 0.0;
+    let mut summary = Summary::new(&table, points.len(), skipped);
     let mut write_result: Result<()> = Ok(());
     let evaluate = |worker: &mut Worker, p: &&Point| evaluate_point(&ev, &inner, worker, spec, p, stop);
     evaluate_streamed(&pool, &todo, stop, evaluate, |k, (o, tuned): (Outcome, Option<Tuned>)| {
         if o.interrupted {
-            interrupted = true;
+            summary.interrupted = true;
             return;
         }
         if write_result.is_err() {
             return;
         }
         let p = todo[k];
-        ran += 1;
-        build_time += o.build_time_s;
-        if o.error.is_some() {
-            failed += 1;
-        }
+        summary.count(&o);
         write_result = w
             .write_record(row(p, &o, &metric_cols, tuned.as_ref()))
             .map_err(csv_err)
             .and_then(|_| w.flush().map_err(|e| Error::io(&table, "write the sweep table", e)));
-        progress.set(ran as u64, &PointStatus(p, &o));
+        progress.set(summary.ran as u64, &PointStatus(p, &o));
     });
     progress.finish();
     write_result?;
-    interrupted |= stop.is_some_and(|s| s.load(Ordering::Relaxed));
-    Ok(SweepSummary {
-        table,
-        total: points.len(),
-        skipped,
-        ran,
-        failed,
-        interrupted,
-        wall_time_s: started.elapsed().as_secs_f64(),
-        mean_build_time_s: if ran > 0 { build_time / ran as f64 } else { 0.0 },
-    })
+    summary.interrupted |= stop.is_some_and(|s| s.load(Ordering::Relaxed));
+    summary.wall_time_s = started.elapsed().as_secs_f64();
+    Ok(summary)
 }
 
 /// A finished point as progress shows it: its settings and status.
@@ -364,7 +336,7 @@ struct PointStatus<'a>(&'a Point, &'a Outcome);
 impl std::fmt::Display for PointStatus<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         for s in &self.0.settings {
-            write!(f, "{}={} ", s.variable, experiment::value_cell(&s.value))?;
+            write!(f, "{}={} ", s.target.variable, experiment::value_cell(&s.value))?;
         }
         write!(f, "{}", self.1.status())
     }

@@ -114,5 +114,5 @@ fn parameter_file_errors_name_the_file_line_and_key() {
     let e = scenario_in(dir.path(), "fd.toml", &scenario("").replace("muscle_right = \"force", "muscle_left = \"force"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("key `parameter_files.muscle_left`: unknown instance 'muscle_left'"), "{e}");
+    assert!(e.contains("key `parameter_files.muscle_left`: no instance 'muscle_left' in the scenario"), "{e}");
 }

@@ -35,15 +35,7 @@ pub fn main(args: Args) -> Result<()> {
     let progress = crate::progress::or_quiet(args.quiet, crate::progress::Bar::points);
     let s = run_batch(&scenario, &opts, Some(&stop), &*progress)?;
     if !args.quiet {
-        eprintln!(
-            "{} sets: {} run now ({} ok, {} failed), {} already in the table; {:.1} s wall",
-            s.total,
-            s.ran,
-            s.ran - s.failed,
-            s.failed,
-            s.skipped,
-            s.wall_time_s
-        );
+        eprintln!("{}", s.line("sets", "ok"));
     }
     println!("{}", args.out.display());
     if s.interrupted {

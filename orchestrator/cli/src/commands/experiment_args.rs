@@ -62,3 +62,14 @@ impl ExperimentArgs {
     }
 }
 
+/// The first lines of a dry run: the experiment and its base scenario's times.
+pub fn print_base(exp: &Experiment) {
+    println!("{}: {}", exp.path.display(), exp.name);
+    println!(
+        "  base scenario {} ({} s, step {} s, metrics from {} s)",
+        exp.base.path.display(),
+        exp.base.stop_time - exp.base.start_time,
+        exp.base.step,
+        exp.base.metrics.from_time
+    );
+}

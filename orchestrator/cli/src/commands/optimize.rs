@@ -4,7 +4,8 @@
 
 use fescycle::system::BuildOptions;
 use fescycle::{Error, Result};
-use fescycle_experiments::experiment::{number_cell, Experiment, Kind, OptimizeSpec, Setting};
+use fescycle::values::Override;
+use fescycle_experiments::experiment::{number_cell, Experiment, Kind, OptimizeSpec};
 use fescycle_experiments::optimize::{optimize, OptimizeOptions};
 use std::sync::atomic::Ordering;
 
@@ -29,9 +30,8 @@ pub struct Args {
 pub fn main(args: Args) -> Result<()> {
     let (path, exp, build) = args.common.load()?;
     let Kind::Optimize(spec) = &exp.kind else {
-        return Err(Error::Data {
-            message: format!("{}: this experiment has a [sweep] table: run it with `fescycle sweep`", path.display()),
-        });
+        let at = fescycle::Location { file: path.clone(), ..Default::default() };
+        return Err(Error::Invalid { at, message: "this experiment has a [sweep] table: run it with `fescycle sweep`".into() });
     };
     if args.common.dry_run {
         return dry_run(&exp, spec, &build, args.generations);
@@ -75,19 +75,8 @@ pub fn main(args: Args) -> Result<()> {
 fn dry_run(exp: &Experiment, spec: &OptimizeSpec, build: &BuildOptions, generations: Option<usize>) -> Result<()> {
     let c = &spec.config;
     let generations = generations.unwrap_or(c.generations);
-    let (alg, pop) = match &c.algorithm {
-        fes_optim::Algorithm::Ga(g) => ("GA", g.population),
-        fes_optim::Algorithm::Moga(g) => ("MOGA", g.population),
-        fes_optim::Algorithm::Nsga2(n) => ("NSGA-II", n.population),
-    };
-    println!("{}: {}", exp.path.display(), exp.name);
-    println!(
-        "  base scenario {} ({} s, step {} s, metrics from {} s)",
-        exp.base.path.display(),
-        exp.base.stop_time - exp.base.start_time,
-        exp.base.step,
-        exp.base.metrics.from_time
-    );
+    let (alg, pop) = spec.algorithm();
+    super::experiment_args::print_base(exp);
     println!("  {alg}: population {pop} x {generations} generations = {} evaluations, seed {}", pop * generations, spec.seed);
     println!("  settings: {:?}", c.algorithm);
     for v in &spec.variables {
@@ -103,8 +92,8 @@ fn dry_run(exp: &Experiment, spec: &OptimizeSpec, build: &BuildOptions, generati
     for o in &spec.objectives {
         println!("  objective {} (metric {}, {:?}, scale {})", o.name, o.metric, o.transform, o.scale);
     }
-    let lo: Vec<Setting> = spec.variables.iter().map(|v| v.setting(v.lower)).collect();
-    let hi: Vec<Setting> = spec.variables.iter().map(|v| v.setting(v.upper)).collect();
+    let lo: Vec<Override> = spec.variables.iter().map(|v| v.setting(v.lower)).collect();
+    let hi: Vec<Override> = spec.variables.iter().map(|v| v.setting(v.upper)).collect();
     let n = exp.validate(build, &[lo, hi])?;
     println!("  OK: {n} systems built (base, all variables at their lower and at their upper bounds); nothing run");
     Ok(())

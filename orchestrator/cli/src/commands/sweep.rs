@@ -22,9 +22,8 @@ pub struct Args {
 pub fn main(args: Args) -> Result<()> {
     let (path, exp, build) = args.common.load()?;
     let Kind::Sweep(spec) = &exp.kind else {
-        return Err(Error::Data {
-            message: format!("{}: this experiment has an [optimize] table: run it with `fescycle optimize`", path.display()),
-        });
+        let at = fescycle::Location { file: path.clone(), ..Default::default() };
+        return Err(Error::Invalid { at, message: "this experiment has an [optimize] table: run it with `fescycle optimize`".into() });
     };
     let points = spec.points();
     if args.common.dry_run {
@@ -45,17 +44,7 @@ pub fn main(args: Args) -> Result<()> {
         f
     };
     if !c.quiet {
-        eprintln!(
-            "{} points: {} run now ({} completed, {} failed), {} already in the table; {:.1} s wall, {:.2} points/s (system build {:.1} ms per point)",
-            summary.total,
-            summary.ran,
-            summary.ran - summary.failed,
-            summary.failed,
-            summary.skipped,
-            summary.wall_time_s,
-            if summary.wall_time_s > 0.0 { summary.ran as f64 / summary.wall_time_s } else { 0.0 },
-            summary.mean_build_time_s * 1e3
-        );
+        eprintln!("{}", summary.line("points", "completed"));
         if let Some(f) = figures.first() {
             eprintln!("{} figures in {}", figures.len(), f.parent().unwrap_or(Path::new(".")).display());
         }
@@ -68,14 +57,7 @@ pub fn main(args: Args) -> Result<()> {
 }
 
 fn dry_run(exp: &Experiment, spec: &SweepSpec, points: &[Point], build: &BuildOptions) -> Result<()> {
-    println!("{}: {}", exp.path.display(), exp.name);
-    println!(
-        "  base scenario {} ({} s, step {} s, metrics from {} s)",
-        exp.base.path.display(),
-        exp.base.stop_time - exp.base.start_time,
-        exp.base.step,
-        exp.base.metrics.from_time
-    );
+    super::experiment_args::print_base(exp);
     for p in &spec.parameters {
         let vals: Vec<String> = p.values.iter().map(experiment::value_cell).collect();
         let shown = if vals.len() > 8 {
@@ -88,11 +70,7 @@ fn dry_run(exp: &Experiment, spec: &SweepSpec, points: &[Point], build: &BuildOp
     println!("  {} points", points.len());
     if let Some(tune) = &spec.tune {
         let names: Vec<String> = tune.variables.iter().map(|v| v.column()).collect();
-        let (alg, pop) = match &tune.config.algorithm {
-            fes_optim::Algorithm::Ga(g) => ("GA", g.population),
-            fes_optim::Algorithm::Moga(g) => ("MOGA", g.population),
-            fes_optim::Algorithm::Nsga2(n) => ("NSGA-II", n.population),
-        };
+        let (alg, pop) = tune.algorithm();
         println!(
             "  each point tuned first: {alg}, population {pop} x {} generations, minimising {}, over {}",
             tune.config.generations,

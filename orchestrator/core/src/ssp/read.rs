@@ -4,8 +4,9 @@ use super::xml::{self, Component, Connector, Parameter, ParameterBinding, Parame
 use crate::error::{Error, Location, Result};
 use crate::scenario::{
     whole_nanoseconds, Algorithm, ConnectionDecl, InputDecl, InstanceDecl, Initialization, Interpolation, MetricsDecl,
-    ParamValue, ParameterDecl, RecordDecl, Scenario, TimeGrid, VarRef, DEFAULT_STEP,
+    RecordDecl, Scenario, TimeGrid, DEFAULT_STEP,
 };
+use crate::values::{Override, ParamValue, VarRef};
 use crate::Num;
 use fmi2_import::{Causality, ModelInfo, VarType};
 use quick_xml::events::Event;
@@ -41,7 +42,7 @@ pub fn read(path: &Path) -> Result<Scenario> {
 /// (the SSD file, its name for messages, the directory relative paths resolve against, the
 /// extracted archive).
 fn locate(path: &Path) -> Result<(PathBuf, PathBuf, PathBuf, Option<Arc<tempfile::TempDir>>)> {
-    let no_ssd = |dir: &Path| Error::Scenario {
+    let no_ssd = |dir: &Path| Error::Invalid {
         at: Location { file: path.to_path_buf(), line: 0, key: String::new() },
         message: format!(
             "there is no SystemStructure.ssd at its root (found: {})",
@@ -61,7 +62,7 @@ fn locate(path: &Path) -> Result<(PathBuf, PathBuf, PathBuf, Option<Arc<tempfile
         return Ok((path.to_path_buf(), path.to_path_buf(), base, None));
     }
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, "open the SSP archive", e))?;
-    let bad = |reason: String| Error::Scenario {
+    let bad = |reason: String| Error::Invalid {
         at: Location { file: path.to_path_buf(), line: 0, key: String::new() },
         message: format!("not a readable SSP archive (zip): {reason}"),
     };
@@ -99,7 +100,7 @@ fn listing(dir: &Path) -> Option<String> {
 
 fn read_text(path: &Path, shown: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(shown, "read the SSD", e))?;
-    String::from_utf8(bytes).map_err(|_| Error::Scenario {
+    String::from_utf8(bytes).map_err(|_| Error::Invalid {
         at: Location { file: shown.to_path_buf(), line: 0, key: String::new() },
         message: "it is not UTF-8 text".into(),
     })
@@ -187,7 +188,7 @@ impl Doc {
     }
 
     fn error(&self, k: usize, message: &str) -> Error {
-        Error::Scenario { at: self.at(k), message: message.to_string() }
+        Error::Invalid { at: self.at(k), message: message.to_string() }
     }
 
     /// Index of the `n`-th (0-based) element with this local name.
@@ -197,7 +198,7 @@ impl Doc {
 }
 
 fn malformed(file: &Path, line: usize, why: &str) -> Error {
-    Error::Scenario { at: Location { file: file.to_path_buf(), line, key: String::new() }, message: format!("malformed XML: {why}") }
+    Error::Invalid { at: Location { file: file.to_path_buf(), line, key: String::new() }, message: format!("malformed XML: {why}") }
 }
 
 /// Walks the parsed SSD in document order, keeping per-element-name counters so each
@@ -241,10 +242,10 @@ impl Reader {
         if let Some(e) = elements {
             if !e.systems.is_empty() {
                 let at = self.doc.nth("System", 1).map(|k| self.doc.at(k)).unwrap_or(sys_at.clone());
-                return Err(Error::Scenario { at, message: "nested systems are not supported: fescycle runs one flat system of FMUs".into() });
+                return Err(Error::Invalid { at, message: "nested systems are not supported: fescycle runs one flat system of FMUs".into() });
             }
             if !e.signal_dictionary_references.is_empty() {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at: self.first("SignalDictionaryReference"),
                     message: "signal dictionaries are not supported: connect component connectors directly".into(),
                 });
@@ -252,7 +253,7 @@ impl Reader {
         }
         let components: &[Component] = elements.map(|e| e.components.as_slice()).unwrap_or(&[]);
         if components.is_empty() {
-            return Err(Error::Scenario { at: sys_at, message: "the system has no components".into() });
+            return Err(Error::Invalid { at: sys_at, message: "the system has no components".into() });
         }
 
         // Components: instances, their connectors (checked against the FMUs), their bindings.
@@ -262,24 +263,24 @@ impl Reader {
         for c in components {
             let at = self.next("Component");
             if let Some(first) = instances.iter().find(|i| i.name == c.name) {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at,
                     message: format!("a second component named '{}' (the first is on line {}); component names must be unique", c.name, first.at.line),
                 });
             }
             if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at,
                     message: format!("component name '{}': fescycle's instance names are letters, digits, '_' and '-'", c.name),
                 });
             }
             let ty = c.component_type.as_deref().unwrap_or(xml::FMU_TYPE);
             if ty != xml::FMU_TYPE {
-                return Err(Error::Scenario { at, message: format!("component type \"{ty}\" is not supported (only FMUs, {})", xml::FMU_TYPE) });
+                return Err(Error::Invalid { at, message: format!("component type \"{ty}\" is not supported (only FMUs, {})", xml::FMU_TYPE) });
             }
             let fmu = self.resolve(&c.source);
             if !fmu.is_file() {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at,
                     message: format!(
                         "its FMU {} is missing (files: {})",
@@ -292,10 +293,10 @@ impl Reader {
             let mut map = ConnectorMap::new();
             for k in c.connectors.iter().flat_map(|k| k.connectors.iter()) {
                 let kat = self.next("Connector");
-                let (ty, unit) = connector_type(k).map_err(|m| Error::Scenario { at: kat.clone(), message: m })?;
-                check_connector(&info, c, k, ty, &unit).map_err(|m| Error::Scenario { at: kat.clone(), message: m })?;
+                let (ty, unit) = connector_type(k).map_err(|m| Error::Invalid { at: kat.clone(), message: m })?;
+                check_connector(&info, c, k, ty, &unit).map_err(|m| Error::Invalid { at: kat.clone(), message: m })?;
                 if map.insert(k.name.clone(), (k.kind.clone(), ty, unit, kat.clone())).is_some() {
-                    return Err(Error::Scenario { at: kat, message: format!("a second connector named '{}' in component '{}'", k.name, c.name) });
+                    return Err(Error::Invalid { at: kat, message: format!("a second connector named '{}' in component '{}'", k.name, c.name) });
                 }
             }
             for b in c.parameter_bindings.iter().flat_map(|b| b.bindings.iter()) {
@@ -310,7 +311,7 @@ impl Reader {
         // System-level bindings name `component.variable`.
         for (name, value, at) in system_params {
             let Some((inst, var)) = name.split_once('.').filter(|(i, _)| instances.iter().any(|x| &x.name == i)) else {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at,
                     message: format!(
                         "a system-level parameter is named <component>.<variable>; '{name}' names no component (components: {})",
@@ -325,7 +326,7 @@ impl Reader {
         let mut connections = Vec::new();
         for c in system.connections.iter().flat_map(|c| c.connections.iter()) {
             let at = self.next("Connection");
-            let err = |m: String| Error::Scenario { at: at.clone(), message: m };
+            let err = |m: String| Error::Invalid { at: at.clone(), message: m };
             if c.linear_transformation.is_some() || c.boolean_mapping.is_some() || c.integer_mapping.is_some() || c.enumeration_mapping.is_some() {
                 return Err(err("connection transformations are not supported: connect variables of the same unit".into()));
             }
@@ -374,7 +375,7 @@ impl Reader {
         let de = ssd.default_experiment.as_ref();
         let start_time = de.and_then(|d| d.start_time).unwrap_or(0.0);
         let Some(stop_time) = de.and_then(|d| d.stop_time) else {
-            return Err(Error::Scenario {
+            return Err(Error::Invalid {
                 at: if de.is_some() { de_at } else { self.doc.at(0) },
                 message: "no stop time: fescycle needs <ssd:DefaultExperiment stopTime=\"...\">".into(),
             });
@@ -389,19 +390,20 @@ impl Reader {
         let fes = all.iter().filter(|a| a.annotation_type == xml::FESCYCLE_TYPE).find_map(|a| a.scenario.as_ref());
         let fes_at = self.first("Scenario");
         let step = osp_step.or(fes.map(|f| f.step)).unwrap_or(DEFAULT_STEP);
-        let steps = Scenario::steps_for(start_time, stop_time, step).map_err(|m| Error::Scenario { at: de_at.clone(), message: m })?;
+        let mut s = Scenario::new(&path, ssd.name.clone(), start_time, stop_time, step)
+            .map_err(|e| Error::Invalid { at: de_at.clone(), message: e.message })?;
 
         // fescycle's annotation, or what a plain SSP implies.
-        let fes_err = |m: String| Error::Scenario { at: fes_at.clone(), message: m };
+        let fes_err = |m: String| Error::Invalid { at: fes_at.clone(), message: m };
         let index_of = |name: &str| instances.iter().position(|i| i.name == name);
         let var_ref = |text: &str, at: &Location| -> Result<VarRef> {
-            let (i, v) = text.split_once('.').ok_or_else(|| fes_err(format!("'{text}' is not <instance>.<variable>")))?;
-            if index_of(i).is_none() {
-                return Err(fes_err(format!("'{text}': no component '{i}'")));
+            let r = VarRef::parse(text, at.clone())?;
+            if index_of(&r.instance).is_none() {
+                return Err(fes_err(format!("'{text}': no component '{}'", r.instance)));
             }
-            Ok(VarRef { instance: i.to_string(), variable: v.to_string(), at: at.clone() })
+            Ok(r)
         };
-        let (algorithm, order, initialization, time_grid, record, metrics, inputs) = match fes {
+        (s.algorithm, s.order, s.initialization, s.time_grid, s.record, s.metrics, s.inputs) = match fes {
             None => {
                 let mut record = RecordDecl { variables: Vec::new(), every: 1 };
                 for (i, map) in connectors.iter().enumerate() {
@@ -459,7 +461,7 @@ impl Reader {
                     let interpolation = match t.interpolation.as_str() {
                         "linear" => Interpolation::Linear,
                         "hold" => Interpolation::Hold,
-                        o => return Err(Error::Scenario { at, message: format!("interpolation \"{o}\" (use linear or hold)") }),
+                        o => return Err(Error::Invalid { at, message: format!("interpolation \"{o}\" (use linear or hold)") }),
                     };
                     let mut columns = Vec::new();
                     for c in &t.columns {
@@ -480,27 +482,12 @@ impl Reader {
                 (algorithm, order, initialization, time_grid, record, metrics, inputs)
             }
         };
-        Ok(Scenario {
-            path,
-            name: ssd.name.clone(),
-            description: ssd.description.clone().or(system.description.clone()).unwrap_or_default(),
-            start_time,
-            stop_time,
-            step,
-            steps,
-            algorithm,
-            initialization,
-            time_grid,
-            order,
-            instances,
-            parameters,
-            connections,
-            inputs,
-            record,
-            metrics,
-            resources: extracted,
-            external: Vec::new(),
-        })
+        s.description = ssd.description.clone().or(system.description.clone()).unwrap_or_default();
+        s.instances = instances;
+        s.parameters = parameters;
+        s.connections = connections;
+        s.resources = extracted;
+        Ok(s)
     }
 
     /// A path of the SSD (`resources/x.fmu`, maybe a `file:` URI or `./`-prefixed) against
@@ -520,7 +507,7 @@ impl Reader {
         if let Some(i) = self.infos.get(fmu) {
             return Ok(i.clone());
         }
-        let info = Arc::new(fmi2_import::read_model_info(fmu).map_err(|e| Error::Scenario { at: at.clone(), message: e.to_string() })?);
+        let info = Arc::new(fmi2_import::read_model_info(fmu).map_err(|e| Error::Invalid { at: at.clone(), message: e.to_string() })?);
         self.infos.insert(fmu.to_path_buf(), info.clone());
         Ok(info)
     }
@@ -528,7 +515,7 @@ impl Reader {
     /// The (name without the prefix, value, location) of each parameter of a binding.
     fn binding(&mut self, b: &ParameterBinding, component: Option<&str>) -> Result<Vec<(String, ParamValue, Location)>> {
         let at = self.next("ParameterBinding");
-        let err = |m: String| Error::Scenario { at: at.clone(), message: m };
+        let err = |m: String| Error::Invalid { at: at.clone(), message: m };
         if let Some(t) = b.binding_type.as_deref().filter(|t| *t != "application/x-ssp-parameter-set") {
             return Err(err(format!("parameter binding type \"{t}\" is not supported (only application/x-ssp-parameter-set)")));
         }
@@ -573,7 +560,7 @@ impl Reader {
 
 /// A parameter's value as a scenario value.
 fn parameter(p: &Parameter, prefix: &str, who: &str, at: Location) -> Result<(String, ParamValue, Location)> {
-    let err = |m: String| Error::Scenario { at: at.clone(), message: m };
+    let err = |m: String| Error::Invalid { at: at.clone(), message: m };
     let name = p
         .name
         .strip_prefix(prefix)
@@ -605,12 +592,8 @@ fn parameter(p: &Parameter, prefix: &str, who: &str, at: Location) -> Result<(St
     Ok((name, value, at))
 }
 
-fn decl(instance: &str, variable: &str, value: ParamValue, at: Location) -> ParameterDecl {
-    ParameterDecl {
-        target: VarRef { instance: instance.to_string(), variable: variable.to_string(), at: at.clone() },
-        value,
-        value_at: at,
-    }
+fn decl(instance: &str, variable: &str, value: ParamValue, at: Location) -> Override {
+    Override::new(VarRef { instance: instance.to_string(), variable: variable.to_string(), at }, value)
 }
 
 /// A connector's type and unit ("" for none).

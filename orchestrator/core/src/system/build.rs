@@ -7,7 +7,8 @@ use crate::error::{Error, Result};
 use crate::linked::{linked_model_info, linked_slave};
 use crate::observe::Column;
 use crate::paths;
-use crate::scenario::{InputDecl, ParamValue, ParameterDecl, Scenario, VarRef};
+use crate::scenario::{InputDecl, Scenario};
+use crate::values::{Override, ParamValue, VarRef};
 use fmi2_import::model_info::{causality_name, type_name};
 use crate::Num;
 use fmi2_import::{Causality, Fmu, ModelInfo, Slave, VarInfo, VarType, Variability};
@@ -37,7 +38,7 @@ impl System {
     /// instances, connections, tables and recorded variables stay as built, so no FMU is
     /// unpacked, loaded or instantiated again: a sweep or optimisation worker builds once and
     /// reparameterises for every later point.
-    pub fn reparameterise(&mut self, parameters: &[ParameterDecl]) -> Result<()> {
+    pub fn reparameterise(&mut self, parameters: &[Override]) -> Result<()> {
         let models = Models {
             infos: self.slots.iter().map(|s| s.info.clone()).collect(),
             fmu_of: vec![None; self.slots.len()],
@@ -263,7 +264,7 @@ impl Plan {
     }
 
     /// A `[parameters]` value: typed, converted to the variable's unit.
-    fn parameter(&mut self, scenario: &Scenario, models: &Models, p: &ParameterDecl) -> Result<()> {
+    fn parameter(&mut self, scenario: &Scenario, models: &Models, p: &Override) -> Result<()> {
         let (i, v) = models.var(scenario, &p.target)?;
         if !v.is_settable_before_init() || v.variability == Variability::Constant {
             let initial = v.initial.as_deref().map(|i| format!(" initial=\"{i}\"")).unwrap_or_default();
@@ -277,7 +278,7 @@ impl Plan {
             });
         }
         let info = &models.infos[i];
-        let bad = |message: String| Error::BadValue { at: p.value_at.clone(), variable: p.target.to_string(), message };
+        let bad = |message: String| Error::BadValue { at: p.at.clone(), variable: p.target.to_string(), message };
         let pp = &mut self.params[i];
         match (v.ty, &p.value) {
             (VarType::Real, value) => {
@@ -285,7 +286,7 @@ impl Plan {
                     ParamValue::Real(x, None) => *x,
                     ParamValue::Real(x, Some(u)) => convert(info, &v, *x, u, p)?,
                     ParamValue::Integer(k) => *k as f64,
-                    ParamValue::Text(s) => match crate::scenario::parse_quantity(s) {
+                    ParamValue::Text(s) => match crate::values::parse_quantity(s) {
                         Some((x, None)) => x,
                         Some((x, Some(u))) => convert(info, &v, x, &u, p)?,
                         None => {
@@ -392,7 +393,7 @@ impl Plan {
             });
         }
         if !fv.items.is_empty() && !tv.items.is_empty() && fv.items != tv.items {
-            return Err(Error::Scenario {
+            return Err(Error::Invalid {
                 at: c.to.at.clone(),
                 message: format!(
                     "{} and {} are enumerations with different items ({} / {})",
@@ -404,7 +405,7 @@ impl Plan {
             });
         }
         if let Some(prev) = set_by.insert((ti, tv.vr), c.from.to_string()) {
-            return Err(Error::Scenario {
+            return Err(Error::Invalid {
                 at: c.to.at.clone(),
                 message: format!("{} is already driven by {prev}; an input takes one source", c.to),
             });
@@ -419,7 +420,7 @@ impl Plan {
 
     /// An external input: a slot after the tables' values that no table writes, set by the
     /// program ([`System::set_external`]) and applied like a table column.
-    fn external(&mut self, scenario: &Scenario, models: &Models, r: &crate::scenario::VarRef, set_by: &mut HashMap<(usize, u32), String>) -> Result<()> {
+    fn external(&mut self, scenario: &Scenario, models: &Models, r: &VarRef, set_by: &mut HashMap<(usize, u32), String>) -> Result<()> {
         let (ti, tv) = models.var(scenario, r)?;
         if tv.causality != Causality::Input {
             return Err(Error::Causality {
@@ -430,10 +431,10 @@ impl Plan {
             });
         }
         if tv.ty == VarType::String {
-            return Err(Error::Scenario { at: r.at.clone(), message: format!("{r} is a String input; external inputs are numbers") });
+            return Err(Error::Invalid { at: r.at.clone(), message: format!("{r} is a String input; external inputs are numbers") });
         }
         if let Some(prev) = set_by.insert((ti, tv.vr), "the program (an external input)".into()) {
-            return Err(Error::Scenario { at: r.at.clone(), message: format!("{r} is already driven by {prev}; an external input takes no other source") });
+            return Err(Error::Invalid { at: r.at.clone(), message: format!("{r} is already driven by {prev}; an external input takes no other source") });
         }
         let slot = self.table_values;
         self.table_values += 1;
@@ -470,7 +471,7 @@ impl Plan {
                 _ => ColumnKind::Discrete,
             };
             if kind == ColumnKind::Text && unit.is_some() {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at: target.at.clone(),
                     message: format!("column '{col}' drives the String input {target}, which has no unit"),
                 });
@@ -501,7 +502,7 @@ impl Plan {
         let mut held = Vec::with_capacity(cols.len());
         for (((col, target, unit), (ti, tv)), kind) in decl.columns.iter().zip(targets).zip(&kinds) {
             if let Some(prev) = set_by.insert((ti, tv.vr), format!("column '{col}' of {}", decl.file.display())) {
-                return Err(Error::Scenario {
+                return Err(Error::Invalid {
                     at: target.at.clone(),
                     message: format!("{target} is already driven by {prev}; an input takes one source"),
                 });
@@ -756,9 +757,9 @@ fn show(v: &ParamValue) -> String {
     }
 }
 
-fn convert(info: &ModelInfo, v: &VarInfo, x: f64, unit: &str, p: &ParameterDecl) -> Result<f64> {
+fn convert(info: &ModelInfo, v: &VarInfo, x: f64, unit: &str, p: &Override) -> Result<f64> {
     info.to_declared_unit(v, x, unit).map_err(|e| Error::BadUnit {
-        at: p.value_at.clone(),
+        at: p.at.clone(),
         variable: p.target.to_string(),
         unit: unit.to_string(),
         declared: v.unit.clone(),
