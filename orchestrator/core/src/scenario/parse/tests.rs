@@ -151,3 +151,30 @@ fn overrides_from_programs_name_what_they_set() {
     let o = s.override_of("b.law", ParamValue::from_text("mamdani"), Location::default()).unwrap();
     assert_eq!((o.target.to_string(), o.value), ("b.law".to_string(), ParamValue::Text("mamdani".into())));
 }
+
+/// Every key the parser accepts (read from its own shapes) is documented in the shipped
+/// example, as a key of its table, in a line of its own or in a commented-out one.
+#[test]
+fn the_example_scenario_shows_every_key() {
+    let path = crate::paths::workspace_root().join("orchestrator/scenarios/example.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let keys = keys();
+    assert!(keys.len() > 25 && keys.contains(&"simulation.time_grid".to_string()), "{keys:?}");
+    let missing: Vec<&String> = keys.iter().filter(|k| !documents(&text, k)).collect();
+    assert!(missing.is_empty(), "{} does not show these keys: {missing:?}", path.display());
+    assert!(!documents(&text, "simulation.no_such_key") && !documents(&text, "no_such_table"));
+}
+
+/// Whether `text` writes `key` (`table.key` or a top-level `key`), commented out or not.
+fn documents(text: &str, key: &str) -> bool {
+    let lines: Vec<&str> = text.lines().map(|l| l.trim_start_matches(['#', ' '])).collect();
+    let is_key = |l: &str, k: &str| l.strip_prefix(k).is_some_and(|r| r.trim_start().starts_with('='));
+    let header = |l: &str| l.starts_with('[');
+    let opens = |l: &str, t: &str| l == format!("[{t}]") || l == format!("[[{t}]]") || l.starts_with(&format!("[{t}."));
+    match key.split_once('.') {
+        None => lines.iter().any(|l| opens(l, key)) || lines.iter().take_while(|l| !header(l)).any(|l| is_key(l, key)),
+        Some((table, k)) => lines.iter().enumerate().filter(|(_, l)| opens(l, table)).any(|(i, _)| {
+            lines[i + 1..].iter().take_while(|l| !header(l)).any(|l| is_key(l, k))
+        }),
+    }
+}
