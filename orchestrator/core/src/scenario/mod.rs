@@ -60,9 +60,9 @@
 //! names the file, the line and the key.
 //!
 //! - [`types`]: the scenario and its parts, and the changes made to one in code;
-//! - [`parse`]: the file read into them, one function per TOML section (the raw shapes of
-//!   the sections are [`parse::keys`]' source, which `orchestrator/scenarios/example.toml`
-//!   is tested against).
+//! - [`parse`]: the file read into them, one function per TOML section; [`parse::keys`] lists
+//!   every key the file accepts, read from the sections' raw shapes (the shipped
+//!   `orchestrator/scenarios/example.toml` is tested to show them all).
 //!
 //! Variable references, parameter values, overrides and the steps check are the core's one
 //! way in for a value ([`crate::values`]); they are re-exported here as a scenario's parts.
@@ -70,5 +70,5 @@
 pub mod parse;
 pub mod types;
 
-pub use crate::values::{parse_quantity, Override, ParamValue, VarRef, MAX_STEPS, MIN_STEP};
+pub use crate::values::{parse_quantity, Override, ParamValue, VarRef};
 pub use types::*;
