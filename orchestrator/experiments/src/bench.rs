@@ -28,7 +28,7 @@
 use fescycle::observe::{Column, LastSample, Observer};
 use fescycle::paths;
 use fescycle::run::{run_system, RunOptions};
-use fescycle::scenario::{ParamValue, ParameterDecl, Scenario, VarRef};
+use fescycle::scenario::{Override, ParamValue, Scenario, VarRef};
 use fescycle::system::{BuildOptions, RunControl, System};
 use fescycle::{Error, Result};
 use serde_json::{json, Value};
@@ -234,7 +234,7 @@ pub struct Replay {
     /// The input variables in `csv`.
     pub inputs: Vec<String>,
     /// The scenario's parameters of the instance.
-    pub params: Vec<ParameterDecl>,
+    pub params: Vec<Override>,
     /// The replay through our master.
     pub timing: Timing,
     /// Final values of the recorded outputs, replayed and in the co-simulation.
@@ -290,7 +290,7 @@ fn replay(args: &Options, scenario: &Scenario, inst: &str, fmu_dir: &Path, outpu
     }
     std::fs::write(&csv, text).map_err(|e| Error::io(&csv, "write the recorded inputs", e))?;
 
-    let params: Vec<ParameterDecl> =
+    let params: Vec<Override> =
         scenario.parameters.iter().filter(|p| p.target.instance == inst).cloned().collect();
     let mut doc = toml::Table::new();
     doc.insert("name".into(), format!("bench: {inst} alone with recorded inputs").into());
