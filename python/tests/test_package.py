@@ -170,7 +170,7 @@ def test_a_bad_key_in_a_list_of_sets_names_the_key_and_the_set(tmp_path):
     # an unknown instance in the first set, an unknown variable only a later set has: both
     # refused before any run, naming the key and the set, never the internal sets file
     for sets, where, key in [
-        ([{"bikes.gear_ratio": 1.0}], "set 1", '"bikes.gear_ratio"'),
+        ([{"bikes.gear_ratio": 1.0}], "set 1", "key `bikes.gear_ratio`"),
         ([{"bike.gear_ratio": 1.0}, {"id": "b", "bike.gear_ration": 2.0}], "set 2 (id b)", "bike.gear_ration"),
         ([{"bike.gear_ratio": 1.0}, {"controller.cadence_reference": "30 kg"}], "set 2", "controller.cadence_reference"),
     ]:
