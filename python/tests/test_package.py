@@ -212,3 +212,17 @@ def test_batch_progress_reports_and_turns_off(capsys):
     assert capsys.readouterr().err == ""
     with pytest.raises(TypeError, match="progress = 'yes': give True, False or None"):
         fescycle.batch("ch4.5.2", sets, progress="yes")
+
+
+def test_mode_parameters_take_their_item_names():
+    # the FMUs declare their modes' items: a name runs as its integer, another item differently,
+    # and a name that is no item is refused before anything runs, with the items listed
+    by_int = fescycle.run("ch4.5.2", stop_time=1.0, controller__law=2, controller__clutch_logic=2)
+    by_name = fescycle.run("ch4.5.2", stop_time=1.0, controller__law="mamdani", controller__clutch_logic="fuzzy_crank")
+    pd.testing.assert_frame_equal(by_int.data, by_name.data)
+    pid = fescycle.run("ch4.5.2", stop_time=1.0, controller__law="pid")
+    assert not pid.data.equals(by_int.data)
+    with pytest.raises(FescycleError, match=r'"fuzzy" is not an item .*pid = 1, mamdani = 2, pattern = 3'):
+        fescycle.run("ch4.5.2", stop_time=1.0, controller__law="fuzzy")
+    t = fescycle.batch("ch4.5.2", [{"controller.law": "pid"}, {"controller.law": "mamdani"}], jobs=1, progress=False)
+    assert list(t["status"]) == ["ok", "ok"], t

@@ -196,3 +196,38 @@ fn the_clutch_engages_no_shorter_than_it_can_and_the_thesis_optima_run() {
         }
     }
 }
+
+/// A sweep over a mode parameter by item names: the points' cells show the names as written,
+/// both points validate against the FMUs' items and run, and they differ (PID and Mamdani are
+/// different laws); a name that is no item is refused by the validation, naming it.
+#[test]
+fn a_sweep_over_named_modes_runs_each_item() {
+    use fescycle_experiments::experiment::{Experiment, Kind};
+    use fescycle_experiments::sweep::{run_sweep, SweepOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let text = |values: &str| {
+        format!("base = \"example\"\nstop_time = 2.0\nmetrics_from_time = 1.0\n[sweep.parameters]\n\"controller.law\" = {{ values = {values} }}\n")
+    };
+    let path = dir.path().join("laws.toml");
+    std::fs::write(&path, text("[\"pid\", \"mamdani\"]")).unwrap();
+    let exp = Experiment::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let Kind::Sweep(spec) = &exp.kind else { panic!("a sweep") };
+    let points = spec.points();
+    assert_eq!(points.iter().map(|p| p.cells()).collect::<Vec<_>>(), [vec!["pid".to_string()], vec!["mamdani".to_string()]]);
+    let build = BuildOptions { fmu_dir: fmu_dir(), monolithic: false, metrics: true };
+    let sets: Vec<_> = points.iter().map(|p| p.settings.clone()).collect();
+    assert_eq!(exp.validate(&build, &sets).unwrap_or_else(|e| panic!("{e}")), 3);
+    let opts = SweepOptions { out: dir.path().join("out"), jobs: Some(1), build: build.clone(), keep_runs: false };
+    run_sweep(&exp, &opts, None, &()).unwrap_or_else(|e| panic!("{e}"));
+    let table = std::fs::read_to_string(opts.out.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{table}");
+    assert!(rows[0].starts_with("0,pid,") && rows[1].starts_with("1,mamdani,"), "{table}");
+    assert_ne!(rows[0].split_once(",pid,").unwrap().1, rows[1].split_once(",mamdani,").unwrap().1, "the two laws run differently");
+
+    let bad = Experiment::from_str(&text("[\"pid\", \"fuzzy\"]"), &path).unwrap();
+    let Kind::Sweep(spec) = &bad.kind else { panic!("a sweep") };
+    let sets: Vec<_> = spec.points().iter().map(|p| p.settings.clone()).collect();
+    let e = bad.validate(&build, &sets).unwrap_err().to_string();
+    assert!(e.contains("\"fuzzy\" is not an item") && e.contains("pid = 1, mamdani = 2, pattern = 3"), "{e}");
+}
