@@ -73,11 +73,11 @@
       <Real start="487" unit="us" min="1" max="1000"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="k_thr" valueReference="7" causality="parameter" variability="fixed" description="Recruitment smoothing slope at threshold (eq. 4.1). Corrected: Table 4.3 prints 122, which repeats d_thr; 0.1/us used (SPEC 5). c1, c2 are derived so that a_r(0) = 0 and a_r -&gt; 1">
+    <ScalarVariable name="k_thr" valueReference="7" causality="parameter" variability="fixed" description="Recruitment smoothing slope at threshold (eq. 4.1). Corrected: Table 4.3 prints 122, which repeats d_thr; 0.1/us used. c1, c2 are derived so that a_r(0) = 0 and a_r -&gt; 1">
       <Real start="0.1" unit="1/us" min="0.001" max="1"/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="k_sat" valueReference="8" causality="parameter" variability="fixed" description="Recruitment smoothing slope at saturation (eq. 4.1). Corrected: Table 4.3 prints 487, which repeats d_sat; 0.1/us used (SPEC 5)">
+    <ScalarVariable name="k_sat" valueReference="8" causality="parameter" variability="fixed" description="Recruitment smoothing slope at saturation (eq. 4.1). Corrected: Table 4.3 prints 487, which repeats d_sat; 0.1/us used">
       <Real start="0.1" unit="1/us" min="0.001" max="1"/>
     </ScalarVariable>
     <!-- 10 -->
@@ -157,7 +157,7 @@
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="rf_hip_moment_arm" valueReference="28" causality="parameter" variability="fixed" description="Constant rectus femoris hip flexion moment arm (replaces the unusable printed eq. 4.11, SPEC 5)">
+    <ScalarVariable name="rf_hip_moment_arm" valueReference="28" causality="parameter" variability="fixed" description="Constant rectus femoris hip flexion moment arm (replaces the printed eq. 4.11, which gives 0.395 m at 1 rad)">
       <Real start="0.045" unit="m" min="0" max="0.2"/>
     </ScalarVariable>
     <!-- 30 -->
@@ -333,11 +333,11 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- 73 -->
-    <ScalarVariable name="stimulus_count" valueReference="313" causality="output" variability="discrete" description="Number of stimuli (bursts of consecutive steps with pulse width &gt; 0), X of eq. 2.6">
+    <ScalarVariable name="stimulus_count" valueReference="313" causality="output" variability="discrete" description="Number of stimuli X of eq. 2.6 (see stimulus_count_mode)">
       <Integer/>
     </ScalarVariable>
     <!-- 74 -->
-    <ScalarVariable name="mean_burst_pulse_width" valueReference="314" causality="output" variability="continuous" description="Mean over bursts of each burst's mean pulse width, Y of eq. 2.6">
+    <ScalarVariable name="mean_burst_pulse_width" valueReference="314" causality="output" variability="continuous" description="Mean over stimuli of each stimulus's mean pulse width, Y of eq. 2.6">
       <Real unit="us"/>
     </ScalarVariable>
     <!-- 75 -->

@@ -1,10 +1,14 @@
 //! Cost of one 5 ms doStep of fes_muscle through `fmi2_export::Instance` (Riener and
-//! Ferrarin), and of the bare physics step (`Quadriceps::advance` over 5 ms).
+//! Ferrarin), of the bare physics step (`Quadriceps::advance` over 5 ms), and of the same step
+//! through the muscle-model interface by its three possible dispatches: the concrete type, the
+//! FMU's enum `SelectedModel`, and a `Box<dyn>`.
 
 use std::hint::black_box;
 use fmi2_export::{Instance, Status};
 use fmu_muscle::fmu::{vr, MuscleFmu};
-use fmu_muscle::geometry::Joints;
+use fmu_muscle::fmu::{MuscleParameters, SelectedModel};
+use fmu_muscle::geometry::{Joints, Posture};
+use fmu_muscle::model::{MuscleModel, MuscleOutputs};
 use fmu_muscle::quadriceps::{Quadriceps, RienerParams};
 
 fn instance(model: i32) -> Instance<MuscleFmu> {
@@ -52,9 +56,54 @@ fn ferrarin(b: divan::Bencher) {
 #[divan::bench(name = "Quadriceps::advance 5 ms (physics only)")]
 fn quadriceps(b: divan::Bencher) {
     let mut q = Quadriceps::new(RienerParams::default()).unwrap();
-    q.set_joints(&Joints { knee_angle: 1.0, hip_angle: 1.4, knee_speed: 1.0, hip_speed: -0.3 });
+    q.set_posture(&posture());
     b.bench_local(|| {
         q.advance(black_box(250.0), H);
         black_box(q.knee_extension_torque())
     });
+}
+
+fn posture() -> Posture {
+    *RienerParams::default().geometry().set_joints(&Joints { knee_angle: 1.0, hip_angle: 1.4, knee_speed: 1.0, hip_speed: -0.3 })
+}
+
+/// What a `Box<dyn>` dispatch would need: an object-safe part of [`MuscleModel`] (the trait
+/// itself is not object-safe: `build`, and serde's `DeserializeOwned` for the FMU state).
+trait Step {
+    fn advance(&mut self, d: f64, h: f64, posture: &Posture);
+    fn outputs(&self) -> MuscleOutputs;
+}
+
+impl<M: MuscleModel> Step for M {
+    fn advance(&mut self, d: f64, h: f64, posture: &Posture) {
+        MuscleModel::advance(self, d, h, posture)
+    }
+    fn outputs(&self) -> MuscleOutputs {
+        MuscleModel::outputs(self)
+    }
+}
+
+/// Advance 5 ms at the posture and read every output, as the FMU's doStep does.
+fn through_interface(b: divan::Bencher, m: &mut (impl Step + ?Sized)) {
+    let posture = posture();
+    b.bench_local(|| {
+        m.advance(black_box(250.0), H, black_box(&posture));
+        black_box(m.outputs())
+    });
+}
+
+#[divan::bench(name = "riener 5 ms + outputs, concrete Quadriceps")]
+fn concrete(b: divan::Bencher) {
+    through_interface(b, &mut Quadriceps::new(RienerParams::default()).unwrap());
+}
+
+#[divan::bench(name = "riener 5 ms + outputs, enum SelectedModel")]
+fn selected(b: divan::Bencher) {
+    through_interface(b, &mut SelectedModel::build(&MuscleParameters::default()).unwrap());
+}
+
+#[divan::bench(name = "riener 5 ms + outputs, Box<dyn>")]
+fn boxed(b: divan::Bencher) {
+    let mut m: Box<dyn Step> = Box::new(Quadriceps::new(RienerParams::default()).unwrap());
+    through_interface(b, m.as_mut());
 }

@@ -17,8 +17,9 @@ pub struct ActivationParams {
     ///
     /// Correction: Table 4.3 prints `k_thr = 122`, `k_sat = 487`, which only repeat `d_thr` and
     /// `d_sat` (a table copying error: a slope of 122 per us would make the curve's corners
-    /// sharp to within 0.01 us). We use 0.1 per us (SPEC section 5), which rounds the corners
-    /// over about +-10 us, as the smooth curve of thesis Figure 4.2 shows.
+    /// sharp to within 0.01 us). We use 0.1 per us (docs/design.md, section "fes_muscle: Riener
+    /// activation"), which rounds the corners over about +-10 us, as the smooth curve of thesis
+    /// Figure 4.2 shows.
     pub k_thr: f64,
     /// Smoothing slope `k_sat` of eq. 4.1 at saturation (1/us); 0.1, see [`Self::k_thr`].
     pub k_sat: f64,
@@ -98,8 +99,8 @@ impl ActivationParams {
 /// Correction: Table 4.3 prints `c1 = 0.00091`, `c2 = 0.4731`; these do not give a curve
 /// from 0 to 1: with the printed slopes (and with 0.1/us alike) `a_r(0) = -0.049` and
 /// `a_r(inf) = 0.995` (and `a_r(220 us) = 0.232` against 0.269 here).
-/// We derive them (SPEC section 5) so that `a_r(0) = 0` exactly and `a_r -> 1` for large pulse
-/// widths: the bracket `B(d)` of eq. 4.1 tends to `(d_sat - d_thr) pi / 2` as `d -> inf`, so
+/// We derive them (docs/design.md, section "fes_muscle: Riener activation") so that
+/// `a_r(0) = 0` exactly and `a_r -> 1` for large pulse widths: the bracket `B(d)` of eq. 4.1 tends to `(d_sat - d_thr) pi / 2` as `d -> inf`, so
 /// `c1 = 1 / ((d_sat - d_thr) pi / 2 - B(0))`, `c2 = -c1 B(0)`. With the defaults
 /// `c1 = 8.72e-4`, `c2 = 0.4999`. The curve is strictly increasing (the derivative of
 /// `x atan(k x)` increases with `x`), so it stays in [0, 1) for `d >= 0`.
@@ -156,8 +157,8 @@ pub fn fatigue_lambda(frequency: f64, beta: f64) -> f64 {
 
 /// Right-hand side of the fitness ODE, eq. 4.4:
 /// `dfit/dt = (fit_min - fit) a lambda / T_fat + (1 - fit)(1 - a lambda) / T_rec`,
-/// where `a` is the calcium activation `a_cal` (SPEC section 5: fitness is driven by the
-/// calcium activation).
+/// where `a` is the calcium activation `a_cal` (eq. 4.4 names it "a"; docs/design.md,
+/// section "fes_muscle: Riener activation").
 #[inline]
 pub fn fitness_rate(fit: f64, a_cal: f64, lambda: f64, p: &ActivationParams) -> f64 {
     let al = a_cal * lambda;

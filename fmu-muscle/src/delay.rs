@@ -2,8 +2,8 @@
 //! 0.025 s), "introduced to account for finite conduction velocities in the membrane system
 //! and the delays from the involved chemical reactions".
 //!
-//! It delays the input of the calcium dynamics, `a_rf = a_r(d) a_f(f)` (SPEC section 5: an
-//! input delay). The delay line works on a fixed grid of cells of the internal step `dt`,
+//! It delays the input of the calcium dynamics, `a_rf = a_r(d) a_f(f)` (thesis 4.2.1, Figure
+//! 4.1; docs/design.md, section "fes_muscle: Riener activation"). The delay line works on a fixed grid of cells of the internal step `dt`,
 //! chosen so that `T_del = n dt` exactly: it stores the time average of `a_rf` over each of
 //! the last `n` cells in a ring buffer allocated once (at initialisation) and returns, during
 //! cell `k`, the average of cell `k - n`. When communication points fall on the cell grid

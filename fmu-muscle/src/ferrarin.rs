@@ -1,8 +1,12 @@
 //! Ferrarin and Pedotti's (2000) quadriceps model (thesis chapter 2.6.1, eq. 2.5):
 //! pulse width to active knee extension torque through a single-pole transfer function,
 //! `H(s) = G / (1 + s tau)`, i.e. `tau dT/dt + T = G d`, with `G = 0.04 N m/us` (at 33 Hz)
-//! and `tau = 0.45 s`. No hip torque, no fatigue.
+//! and `tau = 0.45 s`. No hip torque, no fatigue: the FMU writes the per-muscle outputs as
+//! not modelled ([`PerMuscle::NOT_MODELLED`](crate::model::PerMuscle::NOT_MODELLED)).
 
+use crate::fmu::MuscleParameters;
+use crate::geometry::Posture;
+use crate::model::{MuscleModel, MuscleOutputs};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -38,6 +42,23 @@ impl Ferrarin {
     pub fn advance(&mut self, d: f64, h: f64) {
         let target = self.params.gain * d;
         self.torque = target + (self.torque - target) * (-h / self.params.time_constant).exp();
+    }
+}
+
+/// `model = 1`: the knee torque of the lag, whatever the posture.
+impl MuscleModel for Ferrarin {
+    fn build(p: &MuscleParameters) -> Result<Self, String> {
+        Ok(Ferrarin::new(p.ferrarin))
+    }
+
+    #[inline]
+    fn advance(&mut self, d: f64, h: f64, _posture: &Posture) {
+        Ferrarin::advance(self, d, h);
+    }
+
+    #[inline]
+    fn outputs(&self) -> MuscleOutputs {
+        MuscleOutputs::torques_only(self.torque, 0.0)
     }
 }
 

@@ -2,30 +2,35 @@
 //!
 //! Every variable is declared once below (`fmi2_export::fmu_variables!`): its value reference
 //! (`vr::<name>`), its row of the variable table and, for parameters and inputs, the field of
-//! [`MuscleParameters`] or [`MuscleInputs`] it is read into.
+//! [`MuscleParameters`] or [`MuscleInputs`] it is read into. Variable names and units:
+//! `modelDescriptions/fes_muscle.xml` (naming: docs/design.md, section "Variable naming").
 //!
 //! The start values and ranges are written there only: [`MuscleParameters`]' `Default` (and
 //! through it the physics structs' defaults) and the glue's range checks come from them, and
 //! the physics modules check only rules across parameters (`d_sat > d_thr`, the delay).
 //!
-//! Inputs are held over each communication step (zero-order hold). The pulse width is
-//! saturated to [0, `pulse_width_max`] (each kind of clamp warns once per instance, the call
-//! returning fmi2Warning that time); `applied_pulse_width` is the saturated value. In
-//! `model = 1` (Ferrarin) the Riener outputs (activations, forces, metabolic power and energy)
-//! are 0 and fitness is 1: that model has no activation or fatigue; lengths and velocities are
-//! still computed from the posture. The force-drop indicator runs with both models.
+//! [`MuscleFmu`] drives a muscle model ([`crate::model::MuscleModel`]; the one the `model`
+//! parameter selects, [`SelectedModel`], maps each item of [`MuscleModelKind`] to its model)
+//! and keeps what every model shares. Inputs are held over each communication step
+//! (zero-order hold). The pulse width is saturated to [0, `pulse_width_max`] (each kind of
+//! clamp warns once per instance, the call returning fmi2Warning that time);
+//! `applied_pulse_width` is the saturated value. The quadriceps lengths and velocities are
+//! computed from the posture for every model; a model that does not model single muscles
+//! (Ferrarin) reports activations, forces, metabolic power and energy 0 and fitness 1. The
+//! force-drop indicator runs with every model.
 
-use crate::ferrarin::{Ferrarin, FerrarinParams};
+use crate::ferrarin::FerrarinParams;
 use crate::force_drop::{ForceDrop, ForceDropCoefficients, StimulusCount};
-use crate::geometry::{HipMomentArm, Joints, KneeMomentArm};
-use crate::quadriceps::{Quadriceps, RienerParams};
+use crate::geometry::{HipMomentArm, Joints, KneeMomentArm, QuadricepsGeometry};
+use crate::model::MuscleModel;
+use crate::quadriceps::RienerParams;
 use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
 
 fmi2_export::fmu_variables! {
     parameters -> MuscleParameters = MuscleParameters::base {
         /// Muscle model
-        0 model: MuscleModel = MuscleModel::Riener => model;
+        0 model: MuscleModelKind = MuscleModelKind::Riener => model;
         /// Stimulation frequency f (eqs. 4.2, 4.5; (0, 100] Hz)
         1 frequency: Real = 33.0, unit = "Hz", min = 1.0, max = 100.0 => riener.frequency;
         /// Largest pulse width the stimulator delivers; larger inputs are clamped (one-time warning)
@@ -38,9 +43,9 @@ fmi2_export::fmu_variables! {
         5 d_thr: Real = 122.0, unit = "us", min = 0.0, max = 1000.0 => riener.activation.d_thr;
         /// Recruitment saturation pulse width d_sat (eq. 4.1, Table 4.3); must exceed d_thr
         6 d_sat: Real = 487.0, unit = "us", min = 1.0, max = 1000.0 => riener.activation.d_sat;
-        /// Recruitment smoothing slope at threshold (eq. 4.1). Corrected: Table 4.3 prints 122, which repeats d_thr; 0.1/us used (SPEC 5). c1, c2 are derived so that a_r(0) = 0 and a_r -> 1
+        /// Recruitment smoothing slope at threshold (eq. 4.1). Corrected: Table 4.3 prints 122, which repeats d_thr; 0.1/us used. c1, c2 are derived so that a_r(0) = 0 and a_r -> 1
         7 k_thr: Real = 0.1, unit = "1/us", min = 1e-3, max = 1.0 => riener.activation.k_thr;
-        /// Recruitment smoothing slope at saturation (eq. 4.1). Corrected: Table 4.3 prints 487, which repeats d_sat; 0.1/us used (SPEC 5)
+        /// Recruitment smoothing slope at saturation (eq. 4.1). Corrected: Table 4.3 prints 487, which repeats d_sat; 0.1/us used
         8 k_sat: Real = 0.1, unit = "1/us", min = 1e-3, max = 1.0 => riener.activation.k_sat;
         /// Frequency-characteristic shape factor alpha (eq. 4.2, Table 4.3)
         9 alpha: Real = 0.1, unit = "s", min = 1e-3, max = 10.0 => riener.activation.alpha;
@@ -80,7 +85,7 @@ fmi2_export::fmu_variables! {
         26 vs_f_max: Real = 2340.0, unit = "N", min = 1.0, max = 1e4 => riener.vs.f_max;
         /// Rectus femoris hip moment arm
         27 rf_hip_moment_arm_model: HipMomentArmModel = HipMomentArmModel::Constant => rf_hip_moment_arm_model;
-        /// Constant rectus femoris hip flexion moment arm (replaces the unusable printed eq. 4.11, SPEC 5)
+        /// Constant rectus femoris hip flexion moment arm (replaces the printed eq. 4.11, which gives 0.395 m at 1 rad)
         28 rf_hip_moment_arm: Real = 0.045, unit = "m", min = 0.0, max = 0.2 => rf_hip_moment_arm;
         /// Rectus femoris fast-twitch fibre percentage (Umberger, Table 4.2)
         29 rf_fast_twitch_percent: Real = 65.0, min = 0.0, max = 100.0 => riener.rf_energy.fast_twitch_percent;
@@ -172,9 +177,9 @@ fmi2_export::fmu_variables! {
         311 metabolic_power: Real, unit = "W";
         /// Integrated metabolic energy of RF + VS
         312 metabolic_energy: Real, unit = "J", depends = &[];
-        /// Number of stimuli (bursts of consecutive steps with pulse width > 0), X of eq. 2.6
+        /// Number of stimuli X of eq. 2.6 (see stimulus_count_mode)
         313 stimulus_count: Integer, depends = &[];
-        /// Mean over bursts of each burst's mean pulse width, Y of eq. 2.6
+        /// Mean over stimuli of each stimulus's mean pulse width, Y of eq. 2.6
         314 mean_burst_pulse_width: Real, unit = "us", depends = &[];
         /// Force-drop indicator F(X, Y) of eq. 2.6: normalised change of peak force (negative = drop); 0 before the first stimulus
         315 force_drop: Real, depends = &[];
@@ -196,13 +201,22 @@ fmi2_export::fmu_variables! {
 }
 
 fmi2_export::modes! {
-    /// Which muscle model drives the outputs.
+    /// `model` values: which muscle model drives the outputs.
     #[derive(Serialize, Deserialize)]
-    pub enum MuscleModel {
+    pub enum MuscleModelKind {
         /// first-order lag, thesis ch. 2.6.1
         Ferrarin = 1 => "ferrarin",
         /// rectus femoris + vasti, thesis ch. 4.2-4.4
         Riener = 2 => "riener",
+    }
+}
+
+crate::model::selected_model! {
+    /// The muscle model the `model` parameter selects: one variant per [`MuscleModelKind`]
+    /// item, the model's type after `=>`.
+    pub enum SelectedModel {
+        Ferrarin => crate::ferrarin::Ferrarin,
+        Riener => crate::quadriceps::Quadriceps,
     }
 }
 
@@ -221,7 +235,7 @@ fmi2_export::modes! {
 /// start values declared above.
 #[derive(Clone, Debug, Deserialize)]
 pub struct MuscleParameters {
-    pub model: MuscleModel,
+    pub model: MuscleModelKind,
     pub pulse_width_max: f64,
     pub ferrarin: FerrarinParams,
     /// The Riener model; its `rf_hip` is set from the two fields below.
@@ -265,20 +279,21 @@ pub struct MuscleInputs {
     pub stimulation_phase: i32,
 }
 
-/// The `fes_muscle` model: all internal state for FMU state save/restore.
+/// The `fes_muscle` FMU driving the muscle model `M` (the one `model` selects by default; a
+/// single model, such as a test's, runs through the same code): all internal state, for FMU
+/// state save and restore.
 #[derive(Clone, Serialize, Deserialize)]
-pub struct MuscleFmu {
-    model: MuscleModel,
+pub struct MuscleFmu<M = SelectedModel> {
+    model: M,
     pulse_width_max: f64,
-    ferrarin: Ferrarin,
-    quad: Quadriceps,
+    geometry: QuadricepsGeometry,
     force_drop: ForceDrop,
     applied_pulse_width: f64,
     warned_negative: bool,
     warned_above_max: bool,
 }
 
-impl MuscleFmu {
+impl<M: MuscleModel> MuscleFmu<M> {
     /// Read the joint inputs (rejecting non-finite values).
     fn read_joints(values: &Values) -> Result<Joints, String> {
         let j = read_inputs(values).map_err(|e| e.join("; "))?.joints;
@@ -318,52 +333,27 @@ impl MuscleFmu {
     }
 
     fn write_outputs(&self, v: &mut Values) {
-        let q = &self.quad;
+        let posture = self.geometry.posture();
         v.set_real(vr::applied_pulse_width, self.applied_pulse_width);
-        v.set_real(vr::rf_length, q.rf_kin.path.length);
-        v.set_real(vr::vs_length, q.vs_kin.path.length);
-        v.set_real(vr::rf_velocity, q.rf_kin.path.velocity);
-        v.set_real(vr::vs_velocity, q.vs_kin.path.velocity);
-        match self.model {
-            MuscleModel::Ferrarin => {
-                v.set_real(vr::knee_extension_torque, self.ferrarin.torque);
-                v.set_real(vr::hip_flexion_torque, 0.0);
-                for r in [
-                    vr::rf_activation,
-                    vr::vs_activation,
-                    vr::rf_force,
-                    vr::vs_force,
-                    vr::metabolic_power,
-                    vr::metabolic_energy,
-                    vr::rf_metabolic_power,
-                    vr::vs_metabolic_power,
-                    vr::rf_metabolic_energy,
-                    vr::vs_metabolic_energy,
-                ] {
-                    v.set_real(r, 0.0);
-                }
-                v.set_real(vr::rf_fitness, 1.0);
-                v.set_real(vr::vs_fitness, 1.0);
-            }
-            MuscleModel::Riener => {
-                let (frf, fvs) = q.forces();
-                let (prf, pvs) = q.metabolic_powers();
-                v.set_real(vr::knee_extension_torque, q.knee_extension_torque());
-                v.set_real(vr::hip_flexion_torque, q.hip_flexion_torque());
-                v.set_real(vr::rf_activation, q.rf.activation());
-                v.set_real(vr::vs_activation, q.vs.activation());
-                v.set_real(vr::rf_fitness, q.rf.fitness);
-                v.set_real(vr::vs_fitness, q.vs.fitness);
-                v.set_real(vr::rf_force, frf);
-                v.set_real(vr::vs_force, fvs);
-                v.set_real(vr::rf_metabolic_power, prf);
-                v.set_real(vr::vs_metabolic_power, pvs);
-                v.set_real(vr::metabolic_power, prf + pvs);
-                v.set_real(vr::rf_metabolic_energy, q.rf.energy);
-                v.set_real(vr::vs_metabolic_energy, q.vs.energy);
-                v.set_real(vr::metabolic_energy, q.rf.energy + q.vs.energy);
-            }
-        }
+        v.set_real(vr::rf_length, posture.rf.length);
+        v.set_real(vr::vs_length, posture.vs.length);
+        v.set_real(vr::rf_velocity, posture.rf.velocity);
+        v.set_real(vr::vs_velocity, posture.vs.velocity);
+        let o = self.model.outputs();
+        v.set_real(vr::knee_extension_torque, o.knee_extension_torque);
+        v.set_real(vr::hip_flexion_torque, o.hip_flexion_torque);
+        v.set_real(vr::rf_activation, o.rf.activation);
+        v.set_real(vr::vs_activation, o.vs.activation);
+        v.set_real(vr::rf_fitness, o.rf.fitness);
+        v.set_real(vr::vs_fitness, o.vs.fitness);
+        v.set_real(vr::rf_force, o.rf.force);
+        v.set_real(vr::vs_force, o.vs.force);
+        v.set_real(vr::rf_metabolic_power, o.rf.metabolic_power);
+        v.set_real(vr::vs_metabolic_power, o.vs.metabolic_power);
+        v.set_real(vr::metabolic_power, o.rf.metabolic_power + o.vs.metabolic_power);
+        v.set_real(vr::rf_metabolic_energy, o.rf.metabolic_energy);
+        v.set_real(vr::vs_metabolic_energy, o.vs.metabolic_energy);
+        v.set_real(vr::metabolic_energy, o.rf.metabolic_energy + o.vs.metabolic_energy);
         let fd = &self.force_drop;
         v.set_integer(vr::stimulus_count, fd.stimulus_count().min(i32::MAX as u32) as i32);
         v.set_real(vr::mean_burst_pulse_width, fd.mean_pulse_width());
@@ -371,13 +361,13 @@ impl MuscleFmu {
         v.set_boolean(vr::force_drop_in_range, fd.in_range());
     }
 
-    /// The Riener quadriceps (for inspection in tests and the monolithic path).
-    pub fn quadriceps(&self) -> &Quadriceps {
-        &self.quad
+    /// The muscle model (for inspection in tests).
+    pub fn model(&self) -> &M {
+        &self.model
     }
 }
 
-impl Model for MuscleFmu {
+impl<M: MuscleModel> Model for MuscleFmu<M> {
     const MODEL_IDENTIFIER: &'static str = "fes_muscle";
     const GUID: &'static str = "{6f1c2a1e-5b7d-4c1a-9b1e-0fe5b1ce3a5c}";
     const DESCRIPTION: &'static str = "Stimulated quadriceps of one leg (Ferrarin or Riener model), metabolic energy, force-drop indicator";
@@ -386,10 +376,9 @@ impl Model for MuscleFmu {
     fn new() -> Self {
         let p = MuscleParameters::default();
         MuscleFmu {
-            model: p.model,
+            model: M::build(&p).expect("default parameters are valid"),
             pulse_width_max: p.pulse_width_max,
-            ferrarin: Ferrarin::new(p.ferrarin),
-            quad: Quadriceps::new(p.riener_params()).expect("default parameters are valid"),
+            geometry: p.riener_params().geometry(),
             force_drop: ForceDrop::new(p.force_drop),
             applied_pulse_width: 0.0,
             warned_negative: false,
@@ -403,20 +392,19 @@ impl Model for MuscleFmu {
             Err(e) => (None, e),
         };
         if let Some(p) = &p {
-            p.riener_params().check_into(&mut errors);
+            M::check(p, &mut errors);
         }
         let Some(p) = p.filter(|_| errors.is_empty()) else {
             return Err(format!("invalid parameters: {}", errors.join("; ")));
         };
-        self.model = p.model;
+        self.model = M::build(&p)?;
         self.pulse_width_max = p.pulse_width_max;
-        self.ferrarin = Ferrarin::new(p.ferrarin);
-        self.quad = Quadriceps::new(p.riener_params())?;
+        self.geometry = p.riener_params().geometry();
         self.force_drop = ForceDrop::new(p.force_drop).with_mode(p.stimulus_count);
         self.warned_negative = false;
         self.warned_above_max = false;
         let joints = Self::read_joints(values)?;
-        self.quad.set_joints(&joints);
+        self.model.start(self.geometry.set_joints(&joints));
         self.applied_pulse_width = self.saturate(values.real(vr::pulse_width), ctx)?;
         self.write_outputs(values);
         Ok(())
@@ -424,17 +412,13 @@ impl Model for MuscleFmu {
 
     fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, ctx: &mut Context) -> Result<(), String> {
         let joints = Self::read_joints(values)?;
-        if self.model == MuscleModel::Riener {
-            fmi2_export::check::internal_steps(h, self.quad.dt, "internal steps")?;
+        if let Some(dt) = self.model.internal_step() {
+            fmi2_export::check::internal_steps(h, dt, "internal steps")?;
         }
         let d = self.saturate(values.real(vr::pulse_width), ctx)?;
         self.applied_pulse_width = d;
         self.force_drop.sample_in_phase(d, values.integer(vr::stimulation_phase) != 0);
-        self.quad.set_joints(&joints);
-        match self.model {
-            MuscleModel::Ferrarin => self.ferrarin.advance(d, h),
-            MuscleModel::Riener => self.quad.advance(d, h),
-        }
+        self.model.advance(d, h, self.geometry.set_joints(&joints));
         self.write_outputs(values);
         Ok(())
     }

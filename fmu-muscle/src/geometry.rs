@@ -1,8 +1,8 @@
 //! Moment arms, muscle lengths and velocities (thesis eqs. 4.8, 4.10-4.13).
 //!
 //! # Sign convention
-//! Joint angles follow SPEC section 3: knee flexion positive (0 = straight leg), hip flexion
-//! positive, in rad. A moment arm `ma_ij` is signed in the flexion-positive sense: the
+//! Joint angles follow docs/design.md, section "Frame and angle zeros": knee flexion positive
+//! (0 = straight leg), hip flexion positive, in rad. A moment arm `ma_ij` is signed in the flexion-positive sense: the
 //! muscle's force `F >= 0` produces the flexion moment `F * ma_ij` about joint `j`. The knee
 //! moment arms of eqs. 4.12-4.13 are negative (the quadriceps extend the knee); the RF hip
 //! moment arm is positive (RF flexes the hip).
@@ -98,8 +98,8 @@ pub fn gauss_sine_increment(b: f64, x0: f64, x1: f64) -> f64 {
 /// Correction: the printed eq. 4.11, `ma_rfH = 0.025 phi^2 + 0.41 phi - 0.040`, gives 0.395 m
 /// at 1 rad (and -0.04 m, an extensor, at phi = 0): not a human moment arm. Default is the
 /// constant 0.045 m hip flexion moment arm, the linearisation a 1998 implementation of the
-/// same model uses (SPEC section 5); the printed polynomial remains selectable
-/// (`rf_hip_moment_arm_model = 1`).
+/// same model uses (docs/design.md, section "fes_muscle: moment arms, lengths and velocities");
+/// the printed polynomial remains selectable (`rf_hip_moment_arm_model = 1`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum HipMomentArm {
     /// Constant moment arm (m).
@@ -181,6 +181,73 @@ pub fn rectus_femoris_path_given(c: f64, knee: &KneeMomentArm, hip: &HipMomentAr
         hip_moment_arm: ma_h,
         length: c - knee_integral - hip.integral(j.hip_angle),
         velocity: -ma_k * j.knee_speed - ma_h * j.hip_speed,
+    }
+}
+
+/// The posture of one leg as the muscles see it: the joints and the two quadriceps paths at
+/// them. Held over a communication step; every muscle model gets it ([`crate::model`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Posture {
+    pub joints: Joints,
+    /// Rectus femoris (knee and hip).
+    pub rf: MusclePath,
+    /// Vasti (knee only).
+    pub vs: MusclePath,
+}
+
+/// The quadriceps paths of one leg (eqs. 4.8, 4.10-4.13): the FMU computes them at every
+/// communication step for every muscle model (its `rf_length`, `vs_velocity`, ... outputs),
+/// and the Riener model takes its force-length and force-velocity factors from them.
+///
+/// The knee moment-arm integral of eq. 4.8 is updated by increments between postures: one
+/// 5-point panel ([`gauss_sine_increment`]) instead of the 40-point quadrature per step when the
+/// knee moved at most 0.25 rad (always, at communication steps of milliseconds), else the full
+/// quadrature from 0. Both quadriceps share `b`, so one quadrature serves both.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QuadricepsGeometry {
+    /// Length constants `C_i` of eq. 4.8 (m), Table 4.3's `c_i`.
+    pub rf_c: f64,
+    pub vs_c: f64,
+    pub rf_knee: KneeMomentArm,
+    pub vs_knee: KneeMomentArm,
+    pub rf_hip: HipMomentArm,
+    /// `gauss_sine_integral(vs_knee.b, knee_g_at)`.
+    knee_g: f64,
+    knee_g_at: f64,
+    posture: Posture,
+}
+
+impl QuadricepsGeometry {
+    /// The geometry at the straight leg (all joints 0).
+    pub fn new(rf_c: f64, vs_c: f64, rf_knee: KneeMomentArm, vs_knee: KneeMomentArm, rf_hip: HipMomentArm) -> Self {
+        let mut g =
+            QuadricepsGeometry { rf_c, vs_c, rf_knee, vs_knee, rf_hip, knee_g: 0.0, knee_g_at: 0.0, posture: Posture::default() };
+        g.set_joints(&Joints::default());
+        g
+    }
+
+    /// Move to the joints `j`: lengths, velocities and moment arms of both muscles.
+    pub fn set_joints(&mut self, j: &Joints) -> &Posture {
+        let phi = j.knee_angle;
+        let g_vs = if (phi - self.knee_g_at).abs() <= 0.25 {
+            self.knee_g + gauss_sine_increment(self.vs_knee.b, self.knee_g_at, phi)
+        } else {
+            gauss_sine_integral(self.vs_knee.b, phi)
+        };
+        self.knee_g = g_vs;
+        self.knee_g_at = phi;
+        let g_rf = if self.rf_knee.b == self.vs_knee.b { g_vs } else { gauss_sine_integral(self.rf_knee.b, phi) };
+        self.posture = Posture {
+            joints: *j,
+            rf: rectus_femoris_path_given(self.rf_c, &self.rf_knee, &self.rf_hip, j, self.rf_knee.integral_given(g_rf, phi)),
+            vs: vasti_path_given(self.vs_c, &self.vs_knee, j, self.vs_knee.integral_given(g_vs, phi)),
+        };
+        &self.posture
+    }
+
+    /// The posture of the last [`Self::set_joints`].
+    pub fn posture(&self) -> &Posture {
+        &self.posture
     }
 }
 

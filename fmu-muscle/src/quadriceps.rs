@@ -8,7 +8,8 @@
 //! `F = F_max a_fat f_fl(l) f_fv(v)` (eqs. 4.7, 4.9) -> joint moments through the moment
 //! arms (eqs. 4.11-4.13).
 //!
-//! Integration: the pulse width and the joint angles and speeds are held over a
+//! The posture (joint angles and speeds, and the muscle paths at them: [`QuadricepsGeometry`],
+//! which the FMU computes for every model) and the pulse width are held over a
 //! communication step (zero-order hold). Time advances in pieces that never cross the cells
 //! of the internal grid `dt <= max_internal_step` (chosen so that `T_del` is a whole number
 //! of cells; see [`crate::delay`]), so any step `h > 0` is handled exactly. Over each piece the
@@ -20,9 +21,9 @@ use crate::activation::{fatigue_lambda, fitness_rate, frequency_factor, Activati
 use crate::contraction::{force_length, force_velocity, MuscleParams};
 use crate::delay::DelayLine;
 use crate::energy::{metabolic_power, EnergyParams, MuscleWork};
-use crate::geometry::{
-    gauss_sine_increment, gauss_sine_integral, rectus_femoris_path_given, vasti_path_given, HipMomentArm, Joints, KneeMomentArm, MusclePath,
-};
+use crate::fmu::MuscleParameters;
+use crate::geometry::{HipMomentArm, Joints, KneeMomentArm, MusclePath, Posture, QuadricepsGeometry};
+use crate::model::{MuscleModel, MuscleOutputs, PerMuscle};
 use serde::{Deserialize, Serialize};
 
 /// All parameters of the Riener quadriceps and its energy model.
@@ -62,6 +63,11 @@ impl RienerParams {
         let mut e = Vec::new();
         self.check_into(&mut e);
         crate::activation::all_valid(e)
+    }
+
+    /// The muscle paths these parameters describe (eqs. 4.8, 4.10-4.13), at the straight leg.
+    pub fn geometry(&self) -> QuadricepsGeometry {
+        QuadricepsGeometry::new(self.rf.c, self.vs.c, self.rf_knee, self.vs_knee, self.rf_hip)
     }
 }
 
@@ -131,14 +137,11 @@ pub struct Quadriceps {
     pub vs: MuscleState,
     pub rf_kin: MuscleKinematics,
     pub vs_kin: MuscleKinematics,
-    /// `gauss_sine_integral(b, knee_g_at)` of the knee moment arm, updated by increments
-    /// between postures (one 5-point panel instead of the 40-point quadrature per step).
-    knee_g: f64,
-    knee_g_at: f64,
 }
 
 impl Quadriceps {
-    /// Validate the parameters and build the model at rest (allocates the delay line).
+    /// Validate the parameters and build the model at rest, at the straight leg (allocates the
+    /// delay line).
     pub fn new(params: RienerParams) -> Result<Self, String> {
         params.validate()?;
         let t_del = params.activation.t_del;
@@ -161,11 +164,9 @@ impl Quadriceps {
             vs: MuscleState::default(),
             rf_kin: MuscleKinematics::default(),
             vs_kin: MuscleKinematics::default(),
-            knee_g: 0.0,
-            knee_g_at: 0.0,
             params,
         };
-        q.set_joints(&Joints::default());
+        q.set_posture(params.geometry().set_joints(&Joints::default()));
         Ok(q)
     }
 
@@ -180,24 +181,11 @@ impl Quadriceps {
         self.recruitment.level(d) * self.a_f
     }
 
-    /// Set the posture (held until the next call): lengths, velocities, moment arms,
-    /// force-length and force-velocity factors.
-    pub fn set_joints(&mut self, j: &Joints) {
+    /// Set the posture (held until the next call): the muscle paths (lengths, velocities,
+    /// moment arms) and the force-length and force-velocity factors at them.
+    pub fn set_posture(&mut self, posture: &Posture) {
         let p = &self.params;
-        // One quadrature for both knee moment-arm integrals when they share b (they do), as an
-        // increment from the last posture when the knee moved less than 0.25 rad (always, at
-        // communication steps of milliseconds), else from 0.
-        let phi = j.knee_angle;
-        let g_vs = if (phi - self.knee_g_at).abs() <= 0.25 {
-            self.knee_g + gauss_sine_increment(p.vs_knee.b, self.knee_g_at, phi)
-        } else {
-            gauss_sine_integral(p.vs_knee.b, phi)
-        };
-        self.knee_g = g_vs;
-        self.knee_g_at = phi;
-        let g_rf = if p.rf_knee.b == p.vs_knee.b { g_vs } else { gauss_sine_integral(p.rf_knee.b, j.knee_angle) };
-        let rf = rectus_femoris_path_given(p.rf.c, &p.rf_knee, &p.rf_hip, j, p.rf_knee.integral_given(g_rf, j.knee_angle));
-        let vs = vasti_path_given(p.vs.c, &p.vs_knee, j, p.vs_knee.integral_given(g_vs, j.knee_angle));
+        let (rf, vs) = (posture.rf, posture.vs);
         self.rf_kin = MuscleKinematics {
             path: rf,
             f_fl: force_length(rf.length, p.rf.l_opt, p.rf.epsilon),
@@ -253,7 +241,7 @@ impl Quadriceps {
     }
 
     /// Advance by `h > 0` with the pulse width `d` (us, already saturated) and the posture of
-    /// the last [`Self::set_joints`] held.
+    /// the last [`Self::set_posture`] held.
     pub fn advance(&mut self, d: f64, h: f64) {
         let input = self.stimulus(d);
         let mut remaining = h;
@@ -277,6 +265,57 @@ impl Quadriceps {
             self.rf.energy += 0.5 * (p_prev.0 + p.0) * s;
             self.vs.energy += 0.5 * (p_prev.1 + p.1) * s;
             p_prev = p;
+        }
+    }
+}
+
+/// `model = 2`: the rectus femoris and vasti with their activation, fatigue and metabolic
+/// energy.
+impl MuscleModel for Quadriceps {
+    fn check(p: &MuscleParameters, errors: &mut Vec<String>) {
+        p.riener_params().check_into(errors);
+    }
+
+    fn build(p: &MuscleParameters) -> Result<Self, String> {
+        Quadriceps::new(p.riener_params())
+    }
+
+    #[inline]
+    fn internal_step(&self) -> Option<f64> {
+        Some(self.dt)
+    }
+
+    fn start(&mut self, posture: &Posture) {
+        self.set_posture(posture);
+    }
+
+    #[inline]
+    fn advance(&mut self, d: f64, h: f64, posture: &Posture) {
+        self.set_posture(posture);
+        Quadriceps::advance(self, d, h);
+    }
+
+    #[inline]
+    fn outputs(&self) -> MuscleOutputs {
+        let (frf, fvs) = self.forces();
+        let (prf, pvs) = self.metabolic_powers();
+        MuscleOutputs {
+            knee_extension_torque: self.knee_extension_torque(),
+            hip_flexion_torque: self.hip_flexion_torque(),
+            rf: PerMuscle {
+                activation: self.rf.activation(),
+                fitness: self.rf.fitness,
+                force: frf,
+                metabolic_power: prf,
+                metabolic_energy: self.rf.energy,
+            },
+            vs: PerMuscle {
+                activation: self.vs.activation(),
+                fitness: self.vs.fitness,
+                force: fvs,
+                metabolic_power: pvs,
+                metabolic_energy: self.vs.energy,
+            },
         }
     }
 }
@@ -410,8 +449,9 @@ mod tests {
         let mut a = Quadriceps::new(RienerParams::default()).unwrap();
         let mut b = Quadriceps::new(RienerParams::default()).unwrap();
         let j = Joints { knee_angle: 1.0, hip_angle: 1.5, knee_speed: -0.5, hip_speed: 0.1 };
-        a.set_joints(&j);
-        b.set_joints(&j);
+        let posture = *a.params.geometry().set_joints(&j);
+        a.set_posture(&posture);
+        b.set_posture(&posture);
         for _ in 0..200 {
             a.advance(300.0, 0.005);
         }
@@ -433,14 +473,15 @@ mod tests {
         // constant activation, isometric, below optimal length: power = m h_AM A^0.6 S
         let mut q = Quadriceps::new(no_delay()).unwrap();
         let j = Joints { knee_angle: 0.3, hip_angle: 1.9, knee_speed: 0.0, hip_speed: 0.0 };
-        q.set_joints(&j);
+        let posture = *q.params.geometry().set_joints(&j);
+        q.set_posture(&posture);
         assert!(q.vs_kin.path.length < q.params.vs_energy.l_ce_opt);
         // fitness decay makes activation vary; freeze it by setting T_fat huge and T_rec huge
         let mut p = q.params;
         p.activation.t_fat = 1e12;
         p.activation.t_rec = 1e12;
         let mut q = Quadriceps::new(p).unwrap();
-        q.set_joints(&j);
+        q.set_posture(&posture);
         let u = q.stimulus(300.0);
         for m in [&mut q.rf, &mut q.vs] {
             m.calcium = Calcium { x1: u, x2: u };

@@ -176,6 +176,9 @@ fn invalid_parameters_fail_initialisation_naming_them() {
     // and in the ferrarin model too (all parameters are validated)
     let e = init_error(&[(vr::rf_f_max, 0.0)], &[(vr::model, 1)]);
     assert!(e.contains("rf_f_max"), "{e}");
+    // the rules across the Riener parameters too, whichever model is selected
+    let e = init_error(&[(vr::d_sat, 100.0)], &[(vr::model, 1)]);
+    assert!(e.contains("d_sat = 100") && e.contains("d_thr = 122"), "{e}");
 }
 
 #[test]

@@ -164,8 +164,9 @@ fn riener_isometric_torque_magnitude_at_fixed_angles() {
     use fmu_muscle::quadriceps::{Quadriceps, RienerParams};
     let mut torques = Vec::new();
     for knee_deg in [0.0f64, 20.0, 45.0, 60.0, 85.0] {
-        let mut q = Quadriceps::new(RienerParams::default()).unwrap();
-        q.set_joints(&Joints { knee_angle: knee_deg.to_radians(), hip_angle: 90f64.to_radians(), ..Default::default() });
+        let p = RienerParams::default();
+        let mut q = Quadriceps::new(p).unwrap();
+        q.set_posture(p.geometry().set_joints(&Joints { knee_angle: knee_deg.to_radians(), hip_angle: 90f64.to_radians(), ..Default::default() }));
         q.advance(220.0, 2.0);
         let (frf, fvs) = q.forces();
         let t = q.knee_extension_torque();
