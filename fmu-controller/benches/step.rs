@@ -2,7 +2,7 @@
 
 use std::hint::black_box;
 use fmi2_export::{Instance, Status};
-use fmu_controller::clutch::ClutchLogic;
+use fmu_controller::clutch::ClutchLogicKind;
 use fmu_controller::controller::{Controller, ControllerParams, Inputs, Law};
 use fmu_controller::fmu::{vr, ControllerFmu};
 
@@ -31,7 +31,7 @@ fn do_step(b: divan::Bencher) {
     });
 }
 
-fn tick(b: divan::Bencher, law: Law, logic: ClutchLogic) {
+fn tick(b: divan::Bencher, law: Law, logic: ClutchLogicKind) {
     let p = ControllerParams { law, clutch_logic: logic, clutch_activation_time: 0.0, ..Default::default() };
     let mut ctl = Controller::new(p, 0.0).unwrap();
     let mut inp = Inputs { crank_speed: 3.5, flywheel_speed: 4.0, knee_speed: [1.0, -1.0], ..Default::default() };
@@ -47,15 +47,15 @@ fn tick(b: divan::Bencher, law: Law, logic: ClutchLogic) {
 
 #[divan::bench(name = "tick: fuzzy law + fuzzy_crank")]
 fn fuzzy_crank(b: divan::Bencher) {
-    tick(b, Law::Fuzzy, ClutchLogic::FuzzyCrank);
+    tick(b, Law::Fuzzy, ClutchLogicKind::FuzzyCrank);
 }
 
 #[divan::bench(name = "tick: fuzzy law + fuzzy_knee")]
 fn fuzzy_knee(b: divan::Bencher) {
-    tick(b, Law::Fuzzy, ClutchLogic::FuzzyKnee);
+    tick(b, Law::Fuzzy, ClutchLogicKind::FuzzyKnee);
 }
 
 #[divan::bench(name = "tick: pid law + boolean_crank")]
 fn pid_boolean(b: divan::Bencher) {
-    tick(b, Law::Pid, ClutchLogic::BooleanCrank);
+    tick(b, Law::Pid, ClutchLogicKind::BooleanCrank);
 }

@@ -1,5 +1,7 @@
 //! The sampled controller: reference, stimulation law and phases per leg, clutch logic with
-//! threshold, activation time, hysteresis and minimum dwell (SPEC section 6).
+//! threshold, activation time, hysteresis and minimum dwell (thesis 3.5.1.1, 4.5.2, 6.2.2.4;
+//! dwell and hysteresis are beyond the thesis: docs/design.md, section "fes_controller:
+//! activation, threshold, dwell and hysteresis").
 //!
 //! ## Sign conventions
 //! - Cadence mode (chapters 4-6): `cadence_error` e = reference - crank speed (rad/s),
@@ -22,8 +24,8 @@
 //! that fall inside it (possibly none) and the outputs hold the last tick's values
 //! (zero-order hold), so the tick times never depend on the step size.
 
-use crate::clutch::{self, ClutchLogic, ClutchSets, RuleTable};
-use crate::fuzzy::{Mamdani, Sugeno};
+use crate::clutch::{ClutchInputs, ClutchLogic, ClutchLogicKind, ClutchSets, RuleTable, SelectedLogic};
+use crate::fuzzy::Mamdani;
 use crate::pattern::Pattern;
 use crate::phases::{own_angle, Leg, Phase, PhasePlan, Window};
 use crate::stimulation::{pd_fuzzy_system, ErrorRate, FuzzyGains, Pid, PidGains, TABLE_4_4};
@@ -81,7 +83,7 @@ pub struct ControllerParams {
     pub resist_pid: PidGains,
     /// Time constant of the derivative filter on the error rate (s), used by both laws.
     pub derivative_filter_time: f64,
-    pub clutch_logic: ClutchLogic,
+    pub clutch_logic: ClutchLogicKind,
     /// FAVSF, K5: flywheel speed scaling before comparison. Table 6.1: 0.3201.
     pub favsf: f64,
     /// K11: the clutch logic acts only from this time after the start (s). Table 6.1.
@@ -167,8 +169,12 @@ struct LegState {
     resist_pid: Pid,
 }
 
-/// Controller state and the inference systems built from the parameters.
+/// Controller state, the inference system of the fuzzy law and the clutch logic `L` (the one
+/// `clutch_logic` selects by default; a single logic, such as a test's, runs through the same
+/// code) built from the parameters.
 ///
+/// Every clutch logic is compared with `clutch_threshold`, acts from the activation time on
+/// and gets the hysteresis shift ([`ClutchInputs::hysteresis`]).
 /// Clutch hysteresis h (crank logics): while engaged, the logic sees the crank speed moved
 /// by b*h and the scaled flywheel speed by -b*h, where b = +1 if it engaged to brake (crank
 /// above the reference at engagement) and -1 to assist. A locked rigid clutch (equal
@@ -177,11 +183,10 @@ struct LegState {
 /// the command, the next change waits `dwell_ticks` ticks. Before the activation time the
 /// command is off and the dwell clock does not run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Controller {
+pub struct Controller<L = SelectedLogic> {
     pub params: ControllerParams,
     flc: Mamdani,
-    crank_logic: Sugeno,
-    knee_logic: Sugeno,
+    clutch: L,
     legs: [LegState; 2],
     engaged: bool,
     branch: f64,
@@ -193,14 +198,20 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// Validate `params` and build the inference systems.
+    /// Validate `params` and build the fuzzy law and the clutch logic `clutch_logic` selects.
     pub fn new(params: ControllerParams, t0: f64) -> Result<Self, String> {
+        Controller::with_logic(params, t0)
+    }
+}
+
+impl<L: ClutchLogic> Controller<L> {
+    /// Validate `params` and build the fuzzy law and the clutch logic `L`.
+    pub fn with_logic(params: ControllerParams, t0: f64) -> Result<Self, String> {
         params.validate()?;
         Ok(Controller {
             params,
             flc: pd_fuzzy_system(&TABLE_4_4),
-            crank_logic: clutch::fuzzy_crank_system(&params.clutch_sets, &clutch::TABLE_4_5, params.clutch_rule_table),
-            knee_logic: clutch::fuzzy_knee_system(&params.clutch_sets, &clutch::TABLE_3_2, params.clutch_rule_table),
+            clutch: L::build(&params),
             legs: [LegState::default(); 2],
             engaged: false,
             branch: 0.0,
@@ -231,11 +242,14 @@ impl Controller {
         self.t0 + k as f64 * self.params.sample_period
     }
 
-    /// Run every tick up to time `t_end` (inclusive within 1e-9 periods) with `inp`.
-    /// Returns the number of ticks run.
     /// The parameters it runs with.
     pub fn params(&self) -> &ControllerParams {
         &self.params
+    }
+
+    /// The clutch logic.
+    pub fn clutch_logic(&self) -> &L {
+        &self.clutch
     }
 
     /// How many ticks [`Controller::advance_to`] would run up to `t_end`.
@@ -244,6 +258,8 @@ impl Controller {
         last.saturating_sub(self.ticks).saturating_add(1).max(0)
     }
 
+    /// Run every tick up to time `t_end` (inclusive within 1e-9 periods) with `inp`.
+    /// Returns the number of ticks run.
     pub fn advance_to(&mut self, t_end: f64, inp: &Inputs) -> i64 {
         let last = ((t_end - self.t0) / self.params.sample_period + 1e-9).floor() as i64;
         let mut n = 0;
@@ -310,34 +326,23 @@ impl Controller {
         // Clutch.
         let fly = p.favsf * inp.flywheel_speed;
         out.flywheel_speed_scaled = fly;
-        let (hc, hf) = if self.engaged {
+        let hysteresis = if self.engaged {
             (self.branch * p.clutch_hysteresis, -self.branch * p.clutch_hysteresis)
         } else {
             (0.0, 0.0)
         };
-        let decision = match p.clutch_logic {
-            ClutchLogic::Off => 0.0,
-            ClutchLogic::BooleanCrank => clutch::boolean_crank(inp.crank_speed + hc, fly + hf, reference),
-            ClutchLogic::FuzzyCrank => {
-                let (c, f) = (inp.crank_speed + hc, fly + hf);
-                self.crank_logic.eval(&[c - reference, f - reference, f - c])
-            }
-            ClutchLogic::FuzzyKnee => {
-                let mut x = [0.0; 8];
-                x[clutch::FK_CRANK_ANGLE] = inp.crank_angle;
-                x[clutch::FK_FLYWHEEL] = fly;
-                x[clutch::FK_RIGHT_KNEE_SPEED] = inp.knee_speed[0].abs();
-                x[clutch::FK_RIGHT_ERROR] = tracking[0];
-                x[clutch::FK_LEFT_KNEE_SPEED] = inp.knee_speed[1].abs();
-                x[clutch::FK_LEFT_ERROR] = tracking[1];
-                x[clutch::FK_RIGHT_DIFFERENCE] = fly - inp.knee_speed[0].abs();
-                x[clutch::FK_LEFT_DIFFERENCE] = fly - inp.knee_speed[1].abs();
-                self.knee_logic.eval(&x)
-            }
-        };
+        let decision = self.clutch.decide(&ClutchInputs {
+            crank_angle: inp.crank_angle,
+            crank_speed: inp.crank_speed,
+            flywheel_speed: fly,
+            reference,
+            knee_speed: inp.knee_speed,
+            tracking_error: tracking,
+            hysteresis,
+        });
         out.clutch_decision = decision;
         // Small tolerance so that an activation time on a tick (e.g. 2 s at 5 ms) counts.
-        let active = p.clutch_logic != ClutchLogic::Off && t - self.t0 >= p.clutch_activation_time - 1e-9 * ts;
+        let active = self.clutch.acts() && t - self.t0 >= p.clutch_activation_time - 1e-9 * ts;
         out.clutch_active = active;
         if !active {
             self.engaged = false;
@@ -376,7 +381,7 @@ mod tests {
             pattern.base[k] = if k < 6 { 150.0 } else { -50.0 }; // 0..150 deg: 150 us
             pattern.gain[k] = 2.0;
         }
-        let p = ControllerParams { law: Law::Pattern, clutch_logic: ClutchLogic::Off, pattern, ..Default::default() };
+        let p = ControllerParams { law: Law::Pattern, clutch_logic: ClutchLogicKind::Off, pattern, ..Default::default() };
         let mut c = Controller::new(p, 0.0).unwrap();
         // Crank at 60 deg, 30 rpm against 35: e = 5 rpm = 30 deg/s. Right at 60 deg (base
         // 150), left at 240 deg (base -50): 150 + 60 and max(0, -50 + 60).
@@ -436,7 +441,7 @@ mod tests {
 
     #[test]
     fn push_law_only_in_push_and_saturates() {
-        let p = ControllerParams { clutch_logic: ClutchLogic::Off, ..Default::default() };
+        let p = ControllerParams { clutch_logic: ClutchLogicKind::Off, ..Default::default() };
         let mut c = Controller::new(p, 0.0).unwrap();
         // Crank at 60 deg: right in push, left (240 deg) at rest.
         let mut inp = cadence_inputs(1.0, 0.0);
@@ -456,7 +461,7 @@ mod tests {
         let p2 = ControllerParams {
             reference_mode: ReferenceMode::KneeTrajectory,
             law: Law::Pid,
-            clutch_logic: ClutchLogic::Off,
+            clutch_logic: ClutchLogicKind::Off,
             ..p
         };
         let mut c = Controller::new(p2, 0.0).unwrap();
@@ -479,7 +484,7 @@ mod tests {
 
     #[test]
     fn resist_brakes_when_crank_runs_ahead() {
-        let p = ControllerParams { resist_enabled: true, resist: Window::deg(300.0, 350.0), clutch_logic: ClutchLogic::Off, ..Default::default() };
+        let p = ControllerParams { resist_enabled: true, resist: Window::deg(300.0, 350.0), clutch_logic: ClutchLogicKind::Off, ..Default::default() };
         let mut c = Controller::new(p, 0.0).unwrap();
         let mut inp = cadence_inputs(p.cadence_reference + 1.0, 0.0);
         inp.crank_angle = 320f64.to_radians();
@@ -494,7 +499,7 @@ mod tests {
 
     #[test]
     fn no_engagement_before_activation_time() {
-        for logic in [ClutchLogic::BooleanCrank, ClutchLogic::FuzzyCrank, ClutchLogic::FuzzyKnee] {
+        for logic in [ClutchLogicKind::BooleanCrank, ClutchLogicKind::FuzzyCrank, ClutchLogicKind::FuzzyKnee] {
             let p = ControllerParams { clutch_logic: logic, favsf: 1.0, clutch_activation_time: 2.0, ..Default::default() };
             let mut c = Controller::new(p, 0.0).unwrap();
             // Crank too slow, flywheel much faster, knee behind: every logic wants to assist.
@@ -521,7 +526,7 @@ mod tests {
     #[test]
     fn min_dwell_holds_decisions() {
         let p = ControllerParams {
-            clutch_logic: ClutchLogic::BooleanCrank,
+            clutch_logic: ClutchLogicKind::BooleanCrank,
             favsf: 1.0,
             clutch_activation_time: 0.0,
             clutch_min_dwell: 0.02,
@@ -546,7 +551,7 @@ mod tests {
     #[test]
     fn hysteresis_holds_a_locked_clutch() {
         let base = ControllerParams {
-            clutch_logic: ClutchLogic::BooleanCrank,
+            clutch_logic: ClutchLogicKind::BooleanCrank,
             favsf: 1.0,
             clutch_activation_time: 0.0,
             ..Default::default()
@@ -566,7 +571,7 @@ mod tests {
 
     #[test]
     fn ticks_follow_an_integer_clock() {
-        let p = ControllerParams { clutch_logic: ClutchLogic::Off, ..Default::default() };
+        let p = ControllerParams { clutch_logic: ClutchLogicKind::Off, ..Default::default() };
         let mut c = Controller::new(p, 0.0).unwrap();
         let inp = cadence_inputs(3.0, 0.0);
         assert_eq!(c.advance_to(0.0, &inp), 1); // tick 0 at t0

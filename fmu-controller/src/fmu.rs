@@ -1,8 +1,9 @@
 //! FMI 2.0 Co-Simulation adapter of `fes_controller`: every variable declared once (its start
 //! value and range the only ones: [`ControllerParams`]' `Default` and the glue's range checks
-//! come from here); additions at the end of each group.
+//! come from here); additions at the end of each group. Variable names and units:
+//! `modelDescriptions/fes_controller.xml` (naming: docs/design.md, section "Variable naming").
 
-use crate::clutch::{ClutchLogic, RuleTable};
+use crate::clutch::{ClutchLogicKind, RuleTable};
 use crate::controller::{Controller, ControllerParams, Inputs, Law, ReferenceMode};
 use fmi2_export::{Context, Model, Values, Variable};
 use serde::{Deserialize, Serialize};
@@ -76,7 +77,7 @@ fmi2_export::fmu_variables! {
         /// First-order filter time constant of the error rate (PID derivative and fuzzy change of error); 0 = backward difference
         28 derivative_filter_time: Real = 0.01, unit = "s", min = 0.0, max = 10.0 => derivative_filter_time;
         /// Flywheel clutch logic
-        29 clutch_logic: ClutchLogic = ClutchLogic::FuzzyCrank => clutch_logic;
+        29 clutch_logic: ClutchLogicKind = ClutchLogicKind::FuzzyCrank => clutch_logic;
         /// K5 flywheel angular velocity scaling factor applied before comparison (Table 6.1 0.3201; ch. 5 uses the gear ratio)
         30 favsf: Real = 0.3201, min = 0.01, max = 100.0 => favsf;
         /// K11: the clutch logic acts only from this time after the start (Table 6.1 1.6429)
@@ -245,7 +246,7 @@ mod tests {
         let p = ControllerParams::default();
         assert_eq!(p, read_parameters(&Values::from_variables(VARIABLES)).unwrap());
         p.validate().unwrap();
-        assert_eq!((p.law, p.reference_mode, p.clutch_logic, p.clutch_rule_table), (Law::Fuzzy, ReferenceMode::Cadence, ClutchLogic::FuzzyCrank, RuleTable::Principle));
+        assert_eq!((p.law, p.reference_mode, p.clutch_logic, p.clutch_rule_table), (Law::Fuzzy, ReferenceMode::Cadence, ClutchLogicKind::FuzzyCrank, RuleTable::Principle));
         assert_eq!((p.push_pid.kp, p.push_pid.ki, p.push_pid.kd), (3.6, 0.0, 2.1));
         assert_eq!((p.resist_pid.kp, p.resist_pid.ki, p.resist_pid.kd), (4.0, 0.0, 1.8));
         assert_eq!((p.favsf, p.clutch_activation_time, p.clutch_threshold), (0.3201, 1.6429, 0.5));

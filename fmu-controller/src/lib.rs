@@ -1,12 +1,14 @@
 //! `fes_controller` model library: stimulation control and flywheel clutch logic for
-//! FES cycling (SPEC section 6; thesis chapters 3-6 and Appendix A.1-A.2).
+//! FES cycling (thesis chapters 3-6 and Appendix A.1-A.2; docs/design.md, section
+//! "fes_controller").
 //!
 //! - [`fuzzy`]: the generic fuzzy-inference engine (membership functions, rule tables,
 //!   Mamdani and Sugeno inference);
 //! - [`stimulation`]: PID (eq. 3.1) and the PD-like Mamdani law (Tables 3.1, 4.4);
 //! - [`phases`]: push / resist / rest windows on each leg's own crank angle;
 //! - [`pattern`]: `law = 3`, a learned pattern of crank angle and error (issue 16);
-//! - [`clutch`]: Boolean and Sugeno clutch logics (Tables 3.2, 4.5);
+//! - [`clutch`]: the clutch-logic interface ([`clutch::ClutchLogic`]) and the logics, one
+//!   file each: off, Boolean crank, Sugeno crank and Sugeno knee (Tables 3.2, 4.5);
 //! - [`controller`]: parameters, the sampled controller tying them together;
 //! - [`fmu`]: the FMI 2.0 adapter.
 

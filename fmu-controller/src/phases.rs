@@ -1,8 +1,9 @@
 //! Stimulation phases on each leg's own crank angle (thesis sections 3.2 and 4.5.1,
 //! Figures 3.3-3.5 and 4.17; Massoud 2007): push, optional resist, rest otherwise.
 //!
-//! The right leg's own angle is the crank angle theta, the left leg's theta + pi (SPEC 3),
-//! so the same window means the same thing for both legs and the left leg's phases are the
+//! The right leg's own angle is the crank angle theta, the left leg's theta + pi (thesis 3.3.1:
+//! the same phases with a 180 deg shift; docs/design.md, section "Frame and angle zeros"), so
+//! the same window means the same thing for both legs and the left leg's phases are the
 //! right's shifted by 180 deg. A window [start, end) is half-open; when start > end it
 //! wraps through 0 (360 deg): angle >= start or angle < end.
 

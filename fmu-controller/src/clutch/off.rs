@@ -1,0 +1,26 @@
+//! `clutch_logic = 0`: no logic. The clutch stays released and `clutch_active` reads false
+//! (with the flywheel disabled in `fes_bike`, the thesis's runs without the assist mechanism,
+//! e.g. 4.5.1).
+
+use super::{ClutchInputs, ClutchLogic};
+use crate::controller::ControllerParams;
+use serde::{Deserialize, Serialize};
+
+/// No logic: decision 0, never active.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Off;
+
+impl ClutchLogic for Off {
+    fn build(_p: &ControllerParams) -> Self {
+        Off
+    }
+
+    fn acts(&self) -> bool {
+        false
+    }
+
+    #[inline]
+    fn decide(&mut self, _x: &ClutchInputs) -> f64 {
+        0.0
+    }
+}
