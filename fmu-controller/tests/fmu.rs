@@ -1,6 +1,7 @@
 //! FMU-level checks through the safe FMI 2.0 state machine.
 
-use fmi2_export::{Instance, Status};
+use fmi2_export::{Instance, Modes, Status};
+use fmu_controller::clutch::ClutchLogicKind;
 use fmu_controller::fmu::{vr, ControllerFmu};
 use std::f64::consts::PI;
 
@@ -62,11 +63,14 @@ fn invalid_parameters_fail_initialisation_naming_them() {
     });
     assert_eq!(s, Status::Error);
     assert!(last_log(&inst).contains("overlaps"));
+    // A value above the last clutch logic (the range follows the declared items).
+    let last = ClutchLogicKind::ITEMS.iter().map(|i| i.value).max().unwrap();
     let (inst, s) = ready(|i| {
-        i.set_integer(&[vr::clutch_logic], &[7]);
+        i.set_integer(&[vr::clutch_logic], &[last + 4]);
     });
     assert_eq!(s, Status::Error);
-    assert!(last_log(&inst).contains("clutch_logic = 7 is invalid: allowed range [0, 3]"), "{}", last_log(&inst));
+    let want = format!("clutch_logic = {} is invalid: allowed range [0, {last}]", last + 4);
+    assert!(last_log(&inst).contains(&want), "{}", last_log(&inst));
     let (inst, _) = ready(|i| assert_eq!(i.set_real(&[vr::pattern_base[0]], &[f64::NAN]), Status::Error));
     assert!(last_log(&inst).contains("value NaN for 'pattern_base_1' (vr 41) is not a finite number"), "{}", last_log(&inst));
 }

@@ -1,8 +1,8 @@
 //! FMU-level checks of `fes_muscle` through the safe FMI state machine: bad inputs,
 //! saturation warnings, invalid parameters, independence of instances, FMU state.
 
-use fmi2_export::{Instance, Status};
-use fmu_muscle::fmu::{vr, MuscleFmu, VARIABLES};
+use fmi2_export::{Instance, Modes, Status};
+use fmu_muscle::fmu::{vr, MuscleFmu, MuscleModelKind, VARIABLES};
 
 fn ready(name: &str, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> (Instance<MuscleFmu>, Status) {
     let mut inst = Instance::<MuscleFmu>::new(name);
@@ -158,8 +158,10 @@ fn invalid_parameters_fail_initialisation_naming_them() {
     assert!(e.contains("t_fat = 0"), "{e}");
     let e = init_error(&[(vr::t_fat, -1.0), (vr::rf_tau_ca, 0.0)], &[]);
     assert!(e.contains("t_fat = -1") && e.contains("rf_tau_ca = 0"), "{e}");
-    let e = init_error(&[], &[(vr::model, 3)]);
-    assert!(e.contains("model = 3"), "{e}");
+    // a value after the last muscle model
+    let bad = MuscleModelKind::ITEMS.iter().map(|i| i.value).max().unwrap() + 1;
+    let e = init_error(&[], &[(vr::model, bad)]);
+    assert!(e.contains(&format!("model = {bad}")), "{e}");
     let e = init_error(&[], &[(vr::rf_hip_moment_arm_model, 7)]);
     assert!(e.contains("rf_hip_moment_arm_model = 7"), "{e}");
     for (r, name) in [
