@@ -92,7 +92,7 @@ impl MuscleOutputs {
 }
 
 /// The enum of every muscle model, one variant per item of [`crate::fmu::MuscleModelKind`]
-/// (`Item => path::Type,`), and its [`MuscleModel`] impl: `build` maps the `model` parameter
+/// (`Item => path::Type,`), its `kind()`, and its [`MuscleModel`] impl: `build` maps the `model` parameter
 /// to its variant (an exhaustive match: an item without a model does not compile), `check`
 /// runs every model's check, the other methods dispatch by one match. Static dispatch, no
 /// allocation, serialisable as the models are.
@@ -102,6 +102,15 @@ macro_rules! selected_model {
         #[derive(Clone, serde::Serialize, serde::Deserialize)]
         pub enum $name {
             $($kind($model)),+
+        }
+
+        impl $name {
+            /// The `model` item of this model.
+            pub fn kind(&self) -> $crate::fmu::MuscleModelKind {
+                match self {
+                    $($name::$kind(_) => $crate::fmu::MuscleModelKind::$kind,)+
+                }
+            }
         }
 
         impl $crate::model::MuscleModel for $name {
@@ -194,6 +203,17 @@ mod tests {
             let torque = self.gain * self.d;
             let vs = PerMuscle { activation: self.d / self.pulse_width_max, metabolic_power: 2.0, ..PerMuscle::NOT_MODELLED };
             MuscleOutputs { knee_extension_torque: torque, hip_flexion_torque: torque * self.hip_moment_arm, rf: PerMuscle::NOT_MODELLED, vs }
+        }
+    }
+
+    #[test]
+    fn the_selected_model_is_the_one_model_names() {
+        use crate::fmu::{MuscleModelKind, SelectedModel};
+        use fmi2_export::{Bind, Modes};
+        for item in MuscleModelKind::ITEMS {
+            let kind = MuscleModelKind::bind(item.value).unwrap();
+            let m = SelectedModel::build(&MuscleParameters { model: kind, ..MuscleParameters::default() }).unwrap();
+            assert_eq!(m.kind(), kind, "{}", item.name);
         }
     }
 

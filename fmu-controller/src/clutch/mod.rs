@@ -106,15 +106,25 @@ pub trait ClutchLogic: Clone + Debug + PartialEq + Send + Serialize + Deserializ
 }
 
 /// The enum of every clutch logic, one variant per item of [`ClutchLogicKind`]
-/// (`Item => path::Type,`), and its [`ClutchLogic`] impl: `build` maps `clutch_logic` to its
-/// variant (an exhaustive match: an item without a logic does not compile), the other methods
-/// dispatch by one match. Static dispatch, no allocation, serialisable as the logics are.
+/// (`Item => path::Type,`), its `kind()`, and its [`ClutchLogic`] impl: `build` maps
+/// `clutch_logic` to its variant (an exhaustive match: an item without a logic does not
+/// compile), the other methods dispatch by one match. Static dispatch, no allocation,
+/// serialisable as the logics are.
 macro_rules! selected_logic {
     ($(#[$attr:meta])* pub enum $name:ident { $($kind:ident => $logic:ty),+ $(,)? }) => {
         $(#[$attr])*
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         pub enum $name {
             $($kind($logic)),+
+        }
+
+        impl $name {
+            /// The `clutch_logic` item of this logic.
+            pub fn kind(&self) -> ClutchLogicKind {
+                match self {
+                    $($name::$kind(_) => ClutchLogicKind::$kind,)+
+                }
+            }
         }
 
         impl ClutchLogic for $name {
@@ -245,20 +255,13 @@ mod tests {
 
     #[test]
     fn the_selected_logic_is_the_one_clutch_logic_names() {
-        for (kind, acts) in [
-            (ClutchLogicKind::Off, false),
-            (ClutchLogicKind::BooleanCrank, true),
-            (ClutchLogicKind::FuzzyCrank, true),
-            (ClutchLogicKind::FuzzyKnee, true),
-        ] {
+        use fmi2_export::{Bind, Modes};
+        for item in ClutchLogicKind::ITEMS {
+            let kind = ClutchLogicKind::bind(item.value).unwrap();
             let l = SelectedLogic::build(&ControllerParams { clutch_logic: kind, ..Default::default() });
-            let variant = match l {
-                SelectedLogic::Off(_) => ClutchLogicKind::Off,
-                SelectedLogic::BooleanCrank(_) => ClutchLogicKind::BooleanCrank,
-                SelectedLogic::FuzzyCrank(_) => ClutchLogicKind::FuzzyCrank,
-                SelectedLogic::FuzzyKnee(_) => ClutchLogicKind::FuzzyKnee,
-            };
-            assert_eq!((variant, l.acts()), (kind, acts));
+            assert_eq!(l.kind(), kind);
+            // Only `off` never acts.
+            assert_eq!(l.acts(), kind != ClutchLogicKind::Off, "{}", item.name);
         }
     }
 }
