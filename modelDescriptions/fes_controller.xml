@@ -31,6 +31,7 @@
           <Item name="boolean_crank" value="1" description="Boolean logic on crank and flywheel speed, ch. 3 scenario II, ch. 5"/>
           <Item name="fuzzy_crank" value="2" description="Sugeno logic on crank and flywheel speed, Table 4.5 (ch. 4, 5.6, 6)"/>
           <Item name="fuzzy_knee" value="3" description="Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I)"/>
+          <Item name="always" value="4" description="engaged from clutch_activation_time on: a fixed flywheel, thesis 5.2 (the baseline)"/>
         </Variable>
         <Variable name="clutch_rule_table">
           <Item name="printed" value="0" description="Off on the diagonal, as printed"/>
@@ -157,8 +158,8 @@
       <Real start="0.01" unit="s" min="0" max="10"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="clutch_logic" valueReference="29" causality="parameter" variability="fixed" description="Flywheel clutch logic: 0 off (no logic, the clutch stays released), 1 boolean_crank (Boolean logic on crank and flywheel speed, ch. 3 scenario II, ch. 5), 2 fuzzy_crank (Sugeno logic on crank and flywheel speed, Table 4.5 (ch. 4, 5.6, 6)), 3 fuzzy_knee (Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I))">
-      <Integer start="2" min="0" max="3"/>
+    <ScalarVariable name="clutch_logic" valueReference="29" causality="parameter" variability="fixed" description="Flywheel clutch logic: 0 off (no logic, the clutch stays released), 1 boolean_crank (Boolean logic on crank and flywheel speed, ch. 3 scenario II, ch. 5), 2 fuzzy_crank (Sugeno logic on crank and flywheel speed, Table 4.5 (ch. 4, 5.6, 6)), 3 fuzzy_knee (Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I)), 4 always (engaged from clutch_activation_time on: a fixed flywheel, thesis 5.2 (the baseline))">
+      <Integer start="2" min="0" max="4"/>
     </ScalarVariable>
     <!-- 31 -->
     <ScalarVariable name="favsf" valueReference="30" causality="parameter" variability="fixed" description="K5 flywheel angular velocity scaling factor applied before comparison (Table 6.1 0.3201; ch. 5 uses the gear ratio)">

@@ -8,7 +8,8 @@
 //! - [`phases`]: push / resist / rest windows on each leg's own crank angle;
 //! - [`pattern`]: `law = 3`, a learned pattern of crank angle and error (issue 16);
 //! - [`clutch`]: the clutch-logic interface ([`clutch::ClutchLogic`]) and the logics, one
-//!   file each: off, Boolean crank, Sugeno crank and Sugeno knee (Tables 3.2, 4.5);
+//!   file each: off, Boolean crank, Sugeno crank and Sugeno knee (Tables 3.2, 4.5), always
+//!   engaged (a fixed flywheel);
 //! - [`controller`]: parameters, the sampled controller tying them together;
 //! - [`fmu`]: the FMI 2.0 adapter.
 

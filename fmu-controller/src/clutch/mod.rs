@@ -6,7 +6,7 @@
 //! what every logic shares: the comparison with `clutch_threshold`, the activation time, the
 //! minimum dwell and the hysteresis shift. The flywheel speed is multiplied by FAVSF (K5,
 //! chapter 5) before any comparison. One file per logic: [`off`], [`boolean_crank`],
-//! [`fuzzy_crank`], [`fuzzy_knee`]; [`sets`] holds the membership sets of the Sugeno logics;
+//! [`fuzzy_crank`], [`fuzzy_knee`], [`always`] (a fixed flywheel); [`sets`] holds the membership sets of the Sugeno logics;
 //! [`SelectedLogic`] maps each item of the `clutch_logic` parameter ([`ClutchLogicKind`]) to
 //! its logic.
 //!
@@ -46,6 +46,7 @@
 //! (a locked clutch) the diagonal decides 0.5, so the clutch releases, as the principle asks
 //! (the energy exchange is over).
 
+pub mod always;
 pub mod boolean_crank;
 pub mod fuzzy_crank;
 pub mod fuzzy_knee;
@@ -163,6 +164,8 @@ fmi2_export::modes! {
         FuzzyCrank = 2 => "fuzzy_crank",
         /// Sugeno logic on knee speed, flywheel speed, tracking-error sign and crank side, Table 3.2 (ch. 3 scenario I)
         FuzzyKnee = 3 => "fuzzy_knee",
+        /// engaged from clutch_activation_time on: a fixed flywheel, thesis 5.2 (the baseline)
+        Always = 4 => "always",
     }
 }
 
@@ -174,6 +177,7 @@ selected_logic! {
         BooleanCrank => boolean_crank::BooleanCrank,
         FuzzyCrank => fuzzy_crank::FuzzyCrank,
         FuzzyKnee => fuzzy_knee::FuzzyKnee,
+        Always => always::Always,
     }
 }
 

@@ -1,6 +1,6 @@
-//! `clutch_logic = 0`: no logic. The clutch stays released and `clutch_active` reads false
-//! (with the flywheel disabled in `fes_bike`, the thesis's runs without the assist mechanism,
-//! e.g. 4.5.1).
+//! `clutch_logic = 0`: no logic. The clutch stays released and `clutch_active` reads false: the
+//! thesis's runs without the assist mechanism (e.g. 4.5.1), the baseline without a flywheel
+//! ([`super::always`] is the one with a fixed flywheel).
 
 use super::{ClutchInputs, ClutchLogic};
 use crate::controller::ControllerParams;
