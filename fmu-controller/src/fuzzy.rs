@@ -227,7 +227,7 @@ pub enum AndOp {
     Product,
 }
 
-/// IF input_0 is set antecedent[0] AND ... THEN consequent.
+/// IF input_0 is set `antecedent[0]` AND ... THEN consequent.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub struct Rule {
     /// Set index per input, [`ANY`] where the rule ignores that input.

@@ -1,6 +1,6 @@
 //! The interface of a muscle model of `fes_muscle`: [`MuscleModel`], what a model reports
-//! ([`MuscleOutputs`]), and [`selected_model!`](crate::model::selected_model), which writes the
-//! one place that maps the `model` parameter to a model ([`crate::fmu::SelectedModel`]).
+//! ([`MuscleOutputs`]), and the macro `selected_model!`, which writes the one place that maps
+//! the `model` parameter to a model ([`crate::fmu::SelectedModel`]).
 //!
 //! The FMU ([`crate::fmu::MuscleFmu`]) keeps what every model shares: the pulse-width
 //! saturation and its warnings, the joint inputs and the quadriceps paths at them (the
@@ -95,7 +95,10 @@ impl MuscleOutputs {
 /// (`Item => path::Type,`), its `kind()`, and its [`MuscleModel`] impl: `build` maps the `model` parameter
 /// to its variant (an exhaustive match: an item without a model does not compile), `check`
 /// runs every model's check, the other methods dispatch by one match. Static dispatch, no
-/// allocation, serialisable as the models are.
+/// allocation, serialisable as the models are (serde derive: the FMU state). A `Box<dyn>`
+/// would cost the same (`benches/step.rs`: a Riener step with its outputs through the concrete
+/// type, this enum and a `Box<dyn>` is 5108, 5110 and 5117 instructions) but needs a
+/// hand-written tag and registry to serialise.
 macro_rules! selected_model {
     ($(#[$attr:meta])* pub enum $name:ident { $($kind:ident => $model:ty),+ $(,)? }) => {
         $(#[$attr])*

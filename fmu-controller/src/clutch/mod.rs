@@ -6,15 +6,14 @@
 //! what every logic shares: the comparison with `clutch_threshold`, the activation time, the
 //! minimum dwell and the hysteresis shift. The flywheel speed is multiplied by FAVSF (K5,
 //! chapter 5) before any comparison. One file per logic: [`off`], [`boolean_crank`],
-//! [`fuzzy_crank`], [`fuzzy_knee`], [`always`] (a fixed flywheel); [`sets`] holds the membership sets of the Sugeno logics;
-//! [`SelectedLogic`] maps each item of the `clutch_logic` parameter ([`ClutchLogicKind`]) to
-//! its logic.
+//! [`fuzzy_crank`], [`fuzzy_knee`], [`always`] (a fixed flywheel); [`sets`] holds the
+//! membership sets of the Sugeno logics; [`SelectedLogic`] maps each item of the
+//! `clutch_logic` parameter ([`ClutchLogicKind`]) to its logic.
 //!
 //! Adding a logic `l`: the file `l.rs` with its state and `impl ClutchLogic`; here its item of
 //! [`ClutchLogicKind`], `pub mod l;` and its line in `selected_logic!`; its parameters, if it
-//! has any, in `fmu_variables!` ([`crate::fmu`]) with their field in
-//! [`ControllerParams`](crate::controller::ControllerParams); then
-//! `cargo xtask md-draft fes_controller --write` for the modelDescription.
+//! has any, in `fmu_variables!` ([`crate::fmu`]) with their field in [`ControllerParams`];
+//! then `cargo xtask md-draft fes_controller --write` for the modelDescription.
 //!
 //! ## Reading of the printed tables
 //! Both tables print a split header cell, "Crank Vel / Fly Vel" (Table 4.5) and
