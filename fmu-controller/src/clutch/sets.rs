@@ -74,27 +74,17 @@ impl ClutchSets {
     /// Neg / Pos on a speed difference (rad/s): PI-shaped, crossing at 0.5 at 0, full beyond
     /// -/+ half the crank set spacing.
     pub fn difference_sets(&self) -> FuzzyInput {
-        let w = 0.5 * self.spacing;
-        let inf = f64::INFINITY;
-        FuzzyInput::new(
-            &[Mf::PiShaped { a: -inf, b: -inf, c: -w, d: w }, Mf::PiShaped { a: -w, b: w, c: inf, d: inf }],
-            -inf,
-            inf,
-        )
+        neg_pos(0.5 * self.spacing)
     }
 
     pub fn knee_speed_sets(&self) -> FuzzyInput {
         FuzzyInput::gaussian_partition(4, 0.0, self.knee_speed_max)
     }
 
+    /// Neg / Pos on the tracking error (rad): crossing at 0.5 at 0, full beyond -/+
+    /// `knee_error_width`.
     pub fn error_sets(&self) -> FuzzyInput {
-        let w = self.knee_error_width;
-        let inf = f64::INFINITY;
-        FuzzyInput::new(
-            &[Mf::PiShaped { a: -inf, b: -inf, c: -w, d: w }, Mf::PiShaped { a: -w, b: w, c: inf, d: inf }],
-            -inf,
-            inf,
-        )
+        neg_pos(self.knee_error_width)
     }
 
     pub fn side_sets(&self) -> FuzzyInput {
@@ -107,6 +97,12 @@ impl ClutchSets {
         )
         .periodic(TAU)
     }
+}
+
+/// Two PI-shaped sets Neg and Pos on the real line, crossing at 0.5 at 0 and full beyond -/+ `w`.
+fn neg_pos(w: f64) -> FuzzyInput {
+    let inf = f64::INFINITY;
+    FuzzyInput::new(&[Mf::PiShaped { a: -inf, b: -inf, c: -w, d: w }, Mf::PiShaped { a: -w, b: w, c: inf, d: inf }], -inf, inf)
 }
 
 #[cfg(test)]
