@@ -33,13 +33,13 @@ pub struct Geometry {
     /// Body mass M (kg), thesis 70.
     pub body_mass: f64,
     /// Trunk inclination back from vertical (rad). Default 60 deg: the semi-supine posture
-    /// of the thesis's isometric experiment (45-60 deg, thesis ch. 2.8.1; the prototype of
-    /// this system used 60 deg). It puts the hip at 58-95 deg flexion over the revolution at the default
-    /// crank position (knee 57-109 deg), where the Edrich passive hip moment (eq. 4.14) is
-    /// moderate; an upright trunk (0) gives 118-155 deg and the paraplegic hip moments stall
-    /// the crank; 45 deg gives 73-110 deg.
+    /// of the thesis's isometric experiment (45-60 deg, thesis 2.8.1; the recline of its
+    /// cycling humanoid is not printed). It puts the hip at 58-95 deg flexion over the
+    /// revolution at the default crank position (knee 57-109 deg), where the Edrich passive hip
+    /// moment (eq. 4.14) is moderate; an upright trunk (0) gives 118-155 deg and the paraplegic
+    /// hip moments stall the crank; 45 deg gives 73-110 deg.
     pub trunk_recline: f64,
-    /// Crank centre relative to the hip (m), thesis best position (0.70, 0.00) (ch. 5.5).
+    /// Crank centre relative to the hip (m), thesis best position (0.70, 0.00) (5.5.1.1, Table 5.1).
     pub crank_x: f64,
     pub crank_y: f64,
     /// Crank arm length r (m), 0.14 (ch. 2.4).
@@ -51,7 +51,7 @@ pub struct Geometry {
     pub crank_assembly_inertia: f64,
     /// Smallest knee flexion the leg may reach over the revolution (rad). Default 25 deg.
     ///
-    /// The thesis (ch. 5.5) found crank_x = 0.80 m unpedallable with a 0.14 m crank and
+    /// The thesis (5.5.1) found crank_x = 0.80 m unpedallable with a 0.14 m crank and
     /// 0.75 m "almost extended". With the default geometry the leg reaches 0.954 m, so 0.80 m
     /// is geometrically reachable (knee 19.7 deg at 180 deg crank angle) but only near the
     /// fully-extended toggle position. 25 deg, the low end of the usual 25-35 deg knee

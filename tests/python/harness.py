@@ -46,8 +46,9 @@ class FmuCase:
     probe: parameters a test sets to values other than their defaults (name -> value, or
     (value, display unit) as FMPy's start_values accept), chosen so that the standard case's
     outputs change; at least one fixed and, where the FMU has one, one tunable parameter.
-    invalid: parameter values that must make fmi2ExitInitializationMode fail (SPEC 9), each
-    tried alone; the error message must name the parameter.
+    invalid: parameter values that must make fmi2ExitInitializationMode fail (docs/design.md,
+    section "FMI 2.0 behaviour of the FMUs"), each tried alone; the error message must name the
+    parameter.
     """
 
     id: str

@@ -228,8 +228,8 @@ def test_nonfinite_real_parameter(slave, variables):
 
 
 def test_invalid_parameter_fails_initialisation(slave, fmu_case, invalid_parameter):
-    """SPEC 9: an invalid parameter makes fmi2ExitInitializationMode fail with a message
-    naming it."""
+    """An invalid parameter makes fmi2ExitInitializationMode fail with a message naming it
+    (docs/design.md, section "FMI 2.0 behaviour of the FMUs")."""
     s = slave
     value = fmu_case.invalid[invalid_parameter]
     s.set_value(invalid_parameter, value)

@@ -1,5 +1,5 @@
-"""Reference-result replay (SPEC section 9): each FMU's standard case
-(`modelDescriptions/<id>_in.csv`) run through the packaged FMU reproduces
+"""Reference-result replay (docs/design.md, section "FMI 2.0 behaviour of the FMUs"): each FMU's
+standard case (`modelDescriptions/<id>_in.csv`) run through the packaged FMU reproduces
 `modelDescriptions/<id>_ref.csv` (written by `cargo xtask ref-results` through the Rust
 state machine), per column to rtol 1e-9, atol 1e-12.
 

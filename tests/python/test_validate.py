@@ -1,4 +1,5 @@
-"""FMPy's validation of each packaged FMU, and the structural rules of SPEC section 9."""
+"""FMPy's validation of each packaged FMU, and the structural rules of docs/design.md, section
+"FMI 2.0 behaviour of the FMUs"."""
 
 from __future__ import annotations
 
@@ -76,9 +77,9 @@ def test_all_34_functions_exported(unzipdir, md):
 
 
 def test_model_structure_and_attributes(md, variables):
-    """SPEC 9: memory management not needed, FMU state supported, every output once in
-    Outputs and in InitialUnknowns, parameters fixed/tunable with a start value, inputs with
-    a start value."""
+    """Memory management not needed, FMU state supported, every output once in Outputs and in
+    InitialUnknowns, parameters fixed/tunable with a start value, inputs with a start value
+    (docs/design.md, section "FMI 2.0 behaviour of the FMUs")."""
     cs = md.coSimulation
     assert cs.canNotUseMemoryManagementFunctions, "canNotUseMemoryManagementFunctions must be true"
     assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate

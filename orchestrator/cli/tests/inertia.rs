@@ -31,7 +31,7 @@ fn reproduces_the_thesis_table_at_070_000_and_agrees_with_the_analytic_inertia()
     let dir = tempfile::tempdir().unwrap();
     let out = inertia::run(&args(dir.path())).unwrap_or_else(|e| panic!("{e}"));
 
-    // The CSV in the shared data file's layout.
+    // The CSV in the layout of the thesis's Table B.3 file (fmu-bike/tests/data/).
     let (header, rows) = read_csv(&out.csv);
     assert_eq!(header, ["angle_deg", "x0.70_y0.00", "x0.70_y0.00_analytic"]);
     assert_eq!(rows.len(), 360);
@@ -39,7 +39,7 @@ fn reproduces_the_thesis_table_at_070_000_and_agrees_with_the_analytic_inertia()
         assert_eq!(r[0], (k + 1) as f64);
     }
 
-    // Compared here, independently of `inertia::compare`, with the shared file.
+    // Compared here, independently of `inertia::compare`, with the thesis's Table B.3 column.
     let reference = inertia::read_reference(&inertia::default_reference()).unwrap();
     assert_eq!(reference.len(), 360);
     let meas: Vec<f64> = rows.iter().map(|r| r[1]).collect();
@@ -58,7 +58,7 @@ fn reproduces_the_thesis_table_at_070_000_and_agrees_with_the_analytic_inertia()
     assert!(worst < 1e-3, "measured vs analytic {worst}");
 
     // The tool's own comparison says the same.
-    let r = out.reference.clone().expect("the (0.70, 0.00) column is compared with the shared file");
+    let r = out.reference.clone().expect("the (0.70, 0.00) column is compared with the thesis's Table B.3 column");
     let (reference, c) = (r.table, r.comparison);
     assert_eq!(c.n, 360);
     assert!((c.correlation - corr).abs() < 1e-4 && (c.rms_relative_difference - rms).abs() < 1e-4, "{c:?}");

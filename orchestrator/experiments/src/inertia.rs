@@ -61,7 +61,7 @@ pub struct Position {
 }
 
 impl Position {
-    /// The CSV column name, `x0.70_y0.00` (the shared data file's naming).
+    /// The CSV column name, `x0.70_y0.00` (as in `fmu-bike/tests/data/crank_inertia_x0.70_y0.00.csv`).
     pub fn label(&self) -> String {
         // -0.00 prints as 0.00
         let z = |v: f64| if v.abs() < 5e-10 { 0.0 } else { v };
@@ -411,9 +411,10 @@ pub fn measure(opts: &Options) -> Result<Table> {
     Ok(Table { angles_deg: opts.angles_deg.clone(), series, skipped, sets: opts.sets.clone() })
 }
 
-/// Write the table in the layout of `shared/data/crank_inertia_x0.70_y0.00.csv`: `#`
-/// comments, then `angle_deg`, one column per position (`x0.70_y0.00`, measured
-/// 0.04/alpha), then the FMU's `I(theta)` of each position (`x0.70_y0.00_analytic`).
+/// Write the table in the layout of `fmu-bike/tests/data/crank_inertia_x0.70_y0.00.csv` (the
+/// thesis's Table B.3 column): `#` comments, then `angle_deg`, one column per position
+/// (`x0.70_y0.00`, measured 0.04/alpha), then the FMU's `I(theta)` of each position
+/// (`x0.70_y0.00_analytic`).
 pub fn write_csv(table: &Table, path: &Path) -> Result<()> {
     use std::fmt::Write as _;
     let mut s = String::new();
@@ -454,7 +455,8 @@ pub fn write_csv(table: &Table, path: &Path) -> Result<()> {
     std::fs::write(path, s).map_err(|e| Error::io(path, "write the inertia table", e))
 }
 
-/// Read a two-column reference table (angle_deg, inertia) such as the shared data file.
+/// Read a two-column reference table (angle_deg, inertia) such as the thesis's Table B.3 column
+/// in `fmu-bike/tests/data/`.
 pub fn read_reference(path: &Path) -> Result<Vec<(f64, f64)>> {
     let data_err = |message: String| Error::Data { message: format!("{}: {message}", path.display()) };
     let mut rdr = csv::ReaderBuilder::new()
@@ -512,8 +514,8 @@ pub fn compare(table: &Table, series: &Series, reference: &[(f64, f64)]) -> Comp
     }
 }
 
-/// The thesis's (0.70, 0.00) column (Table B.3): the repository's copy of
-/// `shared/data/crank_inertia_x0.70_y0.00.csv` (in `fmu-bike/tests/data/`).
+/// The thesis's (0.70, 0.00) column (Appendix B, Table B.3):
+/// `fmu-bike/tests/data/crank_inertia_x0.70_y0.00.csv`.
 pub fn default_reference() -> PathBuf {
     fescycle::paths::workspace_root().join("fmu-bike").join("tests").join("data").join("crank_inertia_x0.70_y0.00.csv")
 }

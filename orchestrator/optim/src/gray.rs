@@ -7,8 +7,8 @@
 //! `k = 2^n - 1` (all-one *binary* value, i.e. the Gray code `100...0`) gives `hi`. This is the
 //! Sheffield GA toolbox's `bs2rv` with Gray coding (Chipperfield and Fleming 1995, which the
 //! thesis cites for its GA): Gray -> binary, then linear scaling of the integer over the range.
-//! "All ones" in the brief's wording is read as the all-ones binary value; an all-ones *Gray*
-//! string is `k = 0b1010...`, which lies strictly inside the range.
+//! So "all ones" means the all-ones binary value; an all-ones *Gray* string is `k = 0b1010...`,
+//! which lies strictly inside the range.
 
 /// Binary to reflected Gray code.
 pub fn binary_to_gray(b: u64) -> u64 {

@@ -4,7 +4,7 @@
 //!
 //! - `knee_mse`, `knee_rmse` (rad^2, rad): mean over samples of the mean over both legs of
 //!   the squared tracking error (controller `right_tracking_error`, `left_tracking_error`:
-//!   reference minus knee angle); also per leg (`right_knee_mse`, `left_knee_mse`).
+//!   knee angle minus reference); also per leg (`right_knee_mse`, `left_knee_mse`).
 //!
 //! Reported only when the controller tracks knee trajectories (`reference_mode` = 1, or no
 //! mode recorded).

@@ -64,7 +64,7 @@ signals! {
     ReferenceMode: Controller "reference_mode",
     CadenceError: Controller "cadence_error",
     CadenceReference: Controller "cadence_reference",
-    /// Reference minus knee angle.
+    /// Knee angle minus reference (positive = more flexed than the reference).
     RightTrackingError: Controller "right_tracking_error",
     LeftTrackingError: Controller "left_tracking_error",
     RightPulseWidth: Controller "right_pulse_width",
