@@ -10,15 +10,15 @@
 //!
 //! | file | figure (thesis) | columns |
 //! |---|---|---|
-//! | `cadence` | crank speed with the reference (figs. 4.9-4.12) | bike `crank_speed`, controller `cadence_reference` |
-//! | `cadence_error` | cadence error (cadence mode only) | controller `cadence_error` |
-//! | `knee_angles` | knee angle vs reference per leg (ch. 3, figs. 3.9-3.20) | bike `*_knee_angle`, controller `*_knee_reference` or `*_tracking_error` (reference = angle + error) |
-//! | `pulse_widths` | stimulation pulse width per leg | controller `right/left_pulse_width` |
-//! | `muscle_torques` | knee-extension and hip-flexion torque per muscle | muscle `knee_extension_torque`, `hip_flexion_torque` |
-//! | `flywheel` | flywheel speed referred to the crank vs crank speed, engaged periods shaded (ch. 3.5, 4.5.2) | bike `flywheel_speed_referred` (or `flywheel_speed` times the gear ratio), `crank_speed`, `clutch_engaged` |
-//! | `clutch` | clutch engagement periods (step trace) | bike `clutch_engaged`, `clutch_engagement`, controller `clutch_command` |
-//! | `fitness` | RF and VS fitness per muscle (eq. 4.4) | muscle `rf_fitness`, `vs_fitness` |
-//! | `force_drop` | force-drop indicator (eq. 2.6) per muscle | muscle `force_drop` |
+//! | `cadence` | crank speed with the reference (Figures 4.12, 4.20) | bike `crank_speed`, controller `cadence_reference` |
+//! | `cadence_error` | cadence error, cadence mode only (Figures 4.13, 4.21) | controller `cadence_error` |
+//! | `knee_angles` | knee angle vs reference per leg (Figures 3.7, 3.16, 3.33, 3.39) | bike `*_knee_angle`, controller `*_knee_reference` or `*_tracking_error` (reference = angle - error) |
+//! | `pulse_widths` | stimulation pulse width per leg (Figures 3.9-3.12, 3.21-3.24, 3.47-3.48, 4.14-4.15, 4.24-4.25) | controller `right/left_pulse_width` |
+//! | `muscle_torques` | knee-extension and hip-flexion torque per muscle (Figures 3.19-3.20, 3.45-3.46) | muscle `knee_extension_torque`, `hip_flexion_torque` |
+//! | `flywheel` | flywheel speed referred to the crank vs crank speed, engaged periods shaded (Figures 3.36-3.37, 3.43-3.44, 4.22) | bike `flywheel_speed_referred` (or `flywheel_speed` times the gear ratio), `crank_speed`, `clutch_engaged` |
+//! | `clutch` | clutch engagement periods, step trace (Figures 3.35, 3.41-3.42, 4.23) | bike `clutch_engaged`, `clutch_engagement`, controller `clutch_command` |
+//! | `fitness` | RF and VS fitness per muscle (eq. 4.4; Figure 6.15) | muscle `rf_fitness`, `vs_fitness` |
+//! | `force_drop` | force-drop indicator (eq. 2.6) per muscle (Figure 3.49) | muscle `force_drop` |
 //!
 //! The flywheel and clutch figures are left out when the flywheel never turns and the clutch
 //! never engages (a run without assistance).
@@ -576,7 +576,8 @@ pub fn draw_run(out_dir: &Path, scenario: &Scenario, t0: f64, t1: f64, opts: &Fi
         if let Some(r) = col(knee_ref[leg]) {
             series.push(Series::reference("reference", scaled(r, DEG)));
         } else if let (true, Some(e)) = (knee_mode, col(track[leg])) {
-            // reference = knee angle + tracking error, where both samples share a time.
+            // reference = knee angle - tracking error (the controller's error is knee angle -
+            // reference), where both samples share a time.
             let mut j = 0;
             let mut r = Vec::new();
             for &(t, a) in angle {
@@ -584,7 +585,7 @@ pub fn draw_run(out_dir: &Path, scenario: &Scenario, t0: f64, t1: f64, opts: &Fi
                     j += 1;
                 }
                 if j < e.len() && e[j].0 == t {
-                    r.push((t, (a + e[j].1) * DEG));
+                    r.push((t, (a - e[j].1) * DEG));
                 }
             }
             series.push(Series::reference("reference", r));
