@@ -1,15 +1,24 @@
 //! FMI 2.0 Co-Simulation export glue shared by `fes_bike`, `fes_muscle` and `fes_controller`.
 //!
-//! A model crate implements [`Model`] (its variables, initialisation and step); this crate
-//! supplies everything FMI asks of an exporter:
-//! - [`Instance`]: the FMI 2.0 state machine, value storage and checks, in safe Rust, usable
-//!   directly (tests, the orchestrator's monolithic path);
-//! - [`export_fmu!`]: the 34 `fmi2*` C symbols over [`Instance`], with pointer checks and
-//!   `catch_unwind` at every entry point;
-//! - [`md`]: drafting and checking the modelDescription XML against the Rust table;
-//! - [`fmu_variables!`]: one declaration per variable (or per array of variables), from which a
-//!   model's value references, variable table, parameter defaults and parameter/input binding
-//!   come ([`declare`]); [`modes!`]: a mode parameter's enum and named values ([`modes`]).
+//! A model crate implements [`Model`] ([`model`]: its variables, initialisation and step);
+//! this crate supplies everything FMI asks of an exporter:
+//! - [`instance`]: [`Instance`], the FMI 2.0 state machine (legal calls, value storage and
+//!   checks, time, logging, reset, FMU state) in safe Rust, usable directly (tests, the
+//!   orchestrator's monolithic path);
+//! - [`ffi`]: the C ABI over [`Instance`], one generic function per `fmi2*` symbol, with
+//!   pointer checks and `catch_unwind` at every entry point; [`export_fmu!`] writes a model's
+//!   34 `fmi2*` symbols as one-line calls into it;
+//! - [`variables`]: the Rust side of a modelDescription, one [`Variable`] per scalar variable;
+//! - [`fmu_variables!`] ([`declare`]): one declaration per variable (or per array of
+//!   variables), from which a model's value references, variable table, parameter defaults and
+//!   parameter/input binding come; [`modes!`] ([`modes`]): a mode parameter's enum and named
+//!   values; [`blank`]: a parameter struct before its declared start values are bound;
+//! - [`check`]: the one message of an invalid value, and the bound on the internal steps of
+//!   one `fmi2DoStep`;
+//! - [`md`]: drafting and checking the modelDescription XML against the Rust table.
+//!
+//! What every FMU built with it guarantees an importer: docs/design.md, section "FMI 2.0
+//! behaviour of the FMUs".
 
 pub mod blank;
 pub mod declare;

@@ -16,6 +16,9 @@
 //! - [`energy`]: the energy audit (eq. 5.4).
 //!
 //! [`fmu`] maps it onto FMI 2.0.
+//!
+//! Design, conventions and every deviation from the thesis: docs/design.md, section
+//! "fes_bike" (frame and angle zeros: section "Frame and angle zeros").
 
 pub mod body;
 pub mod clutch;

@@ -3,8 +3,12 @@
 //! functions the `fescycle` command line does, so a run, a batch, a sweep point or an
 //! optimisation candidate gives from Python exactly what it gives from the command line.
 //!
-//! The Python side (`python/fescycle/*.py`) adds pandas tables, the Dask driver and the pymoo
-//! problem; `_native.pyi` holds the typed signatures.
+//! Module `env` (`src/env.rs`): `VecEnv`, N copies of one scenario stepped together in
+//! parallel for the learning environment (`fescycle.gym`).
+//!
+//! The Python side (`python/fescycle/*.py`) adds pandas tables, the Dask driver, the pymoo
+//! problem, the Gymnasium environments (`gym.py`), the learned controller (`learn.py`) and the
+//! comparisons (`compare.py`); `_native.pyi` holds the typed signatures.
 //!
 //! Long calls release the GIL and run on a thread of their own while the calling thread
 //! checks for Python signals every 50 ms: Ctrl-C stops the work the way it stops the command

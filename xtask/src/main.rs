@@ -1,14 +1,17 @@
 //! Project tasks: `cargo xtask <command>` (an alias in `.cargo/config.toml`).
 //!
 //! - `package`: build the three cdylibs and `fescycle` in release mode and write
-//!   `fes_bike.fmu`, `fes_muscle.fmu`, `fes_controller.fmu`;
+//!   `fes_bike.fmu`, `fes_muscle.fmu`, `fes_controller.fmu` (`--tests`: also the test FMU
+//!   `feature_probe` into `target/fmu-test`; module `package`);
 //! - `md-draft`: print (or `--write`) a modelDescription drafted from a model's Rust variable
 //!   table;
-//! - `ref-results`: regenerate each FMU's reference result beside its modelDescription;
+//! - `ref-results`: regenerate each FMU's reference result beside its modelDescription
+//!   (module `reference`);
 //! - `digests`: record the SHA-256 of every shipped scenario's results.csv;
 //! - `results`: regenerate the README's results tables (`fescycle results --write README.md`);
-//! - `wheel`: the Python package as a wheel in `target/wheels/` (maturin, in the test venv);
-//! - `test`: the whole test suite (what `.ci/run` and the README run);
+//! - `wheel`: the Python package as a wheel in `target/wheels/` (maturin, in the test venv;
+//!   module `wheel`);
+//! - `test`: the whole test suite (what `.ci/run` and the README run; module `testsuite`);
 //! - `run`: the main job: package the FMUs if needed, then `fescycle run` a scenario
 //!   (default: the chapter 4.5.2 flywheel cadence control).
 

@@ -23,8 +23,11 @@
 //! - [`run`]: one scenario run end to end: CSV, metrics, summary, progress.
 //!
 //! FMI import is the crate [`fmi2_import`]; the experiments (sweeps, optimisation, inertia,
-//! fits, reference trajectories, the benchmark) are `fescycle-experiments`; the command line
-//! and the figures are `fescycle-cli`.
+//! fits, reference trajectories, the benchmark, the README's results tables) are
+//! `fescycle-experiments`; the command line and the figures are `fescycle-cli`.
+//!
+//! Design of the master and the metrics' definitions: docs/design.md, sections "The master"
+//! and "Metrics".
 
 // Errors carry file, line, key and log lines; they are cold paths, so their size is fine.
 #![allow(clippy::result_large_err)]

@@ -15,7 +15,11 @@
 //! - [`fit`]: the force-drop indicator fitted to isometric data (eq. 2.6, Table 2.6);
 //! - [`reference`]: reference knee trajectories recorded in drive mode (chapter 3.2);
 //! - [`bench`]: how fast the co-simulation is, and what the FMI boundary costs, measured in
-//!   this process (the command line adds FMPy's time and a child run's peak memory).
+//!   this process (the command line adds FMPy's time and a child run's peak memory);
+//! - [`results`]: the README's results tables, every row of `orchestrator/results.toml` run
+//!   and rendered (`fescycle results`).
+//!
+//! Design: docs/design.md, section "Master: experiments".
 
 // Errors carry file, line, key and log lines; they are cold paths, so their size is fine.
 #![allow(clippy::result_large_err)]

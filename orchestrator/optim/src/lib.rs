@@ -20,6 +20,9 @@
 //! MSE; eq. 6.3 percentage error; eq. 6.4 `1 / efficiency`, i.e. maximal efficiency); the mapping
 //! to the roulette wheel's fitness is documented in [`fitness`].
 //!
+//! How the GA and MOGA follow thesis 6.2-6.3 and where they had to choose: docs/design.md,
+//! section "Master: optimisation algorithms".
+//!
 //! ```
 //! use fes_optim::{optimise, Config, Control, Variable, test_functions::{batch, sphere}};
 //! let vars = (0..3).map(|i| Variable::new(format!("x{i}"), -5.0, 5.0)).collect();
