@@ -1,6 +1,6 @@
 """Illegal calls and bad inputs through FMPy's low-level FMU2Slave.
 
-What the FMUs promise (fmi2-export/src/instance.rs and ffi.rs): every fmi2Error puts the
+What the FMUs promise (fmi2-export/src/instance/ and ffi/): every fmi2Error puts the
 instance into the Error state, from which fmi2Reset makes it usable again. FMPy 0.3.32 raises
 FMICallException (with .status) for every status above fmi2Warning, fmi2Discard included;
 `harness.call` turns that back into the status. Every error case ends by checking that the

@@ -3,8 +3,9 @@
 //! 1. package the three FMUs (release build) into `target/fmu` and the test FMU
 //!    `feature_probe` into `target/fmu-test` (one cargo build);
 //! 2. create the Python virtual environment `.venv` from `tests/python/requirements.txt`
-//!    (FMPy, libcosimpy, lxml for schema validation, pytest, and the `libclang` wheel), in
-//!    the background while step 3 compiles;
+//!    (FMPy, libcosimpy, lxml for schema validation, pytest, the `libclang` wheel, and what
+//!    the Python package's tests need: maturin, pandas, dask.distributed, pymoo, tqdm, mypy
+//!    with pandas-stubs, dask-jobqueue, gymnasium), in the background while step 3 compiles;
 //! 3. `cargo test --release --workspace --exclude conformance` (unit, physics, FMU-level and
 //!    system tests; the release profile the FMUs and `fescycle` were built with, so nothing
 //!    compiles twice);
@@ -16,7 +17,8 @@
 //!    masters);
 //! 6. the Python package: the wheel built by maturin (`cargo xtask wheel`), installed in the
 //!    venv, and `python/tests` run against it (runs and batches beside the command line's,
-//!    the Dask driver and the pymoo problem on a 2-worker LocalCluster).
+//!    the Dask driver and the pymoo problem on a 2-worker LocalCluster, the Gymnasium
+//!    environments, the typed stubs, every Python block of the READMEs).
 //!
 //! Every step runs even when an earlier one fails; the exit code is non-zero if any failed.
 
