@@ -51,7 +51,7 @@
 //! Each entry is `vr name: Type [= start], key [= value], ... [=> field.path[index]];` after its doc
 //! comment, which becomes the variable's `description` (doc lines joined by spaces). `Type` is
 //! `Real`, `Integer`, `Boolean`, `String` or a mode enum declared with
-//! [`modes!`](crate::modes) (an Integer whose range, items and the end of whose description
+//! [`modes!`](macro@crate::modes) (an Integer whose range, items and the end of whose description
 //! come from the enum; its start is an item, `Order::Dp5`). An array declaration
 //! `vr name[1 2 ... n]: Type = start, ... => field;` declares the variables `name_1` ..
 //! `name_n` (value references `vr` .. `vr + n - 1`, each description followed by `, k = <k>`),
@@ -85,7 +85,7 @@ use crate::variables::{Num, Values, Variable};
 /// Conversion of a variable's FMI value into the Rust field it is bound to.
 ///
 /// `Real -> f64`, `Integer -> i32`, `Boolean -> bool` and `String -> String` are the identity,
-/// an Integer `0`/`1` binds to a `bool`, and [`modes!`](crate::modes) writes the impl of a
+/// an Integer `0`/`1` binds to a `bool`, and [`modes!`](macro@crate::modes) writes the impl of a
 /// mode enum (the error is the reason, e.g. `"allowed 0 (off), 1 (on)"`; the macro adds the
 /// name and the value).
 pub trait Bind<T>: Sized {
@@ -351,7 +351,7 @@ macro_rules! __fmu_start {
     ($mode:ident, $e:expr) => { $crate::Start::Integer($e as i32) };
 }
 
-/// `$mode` for a parameter whose type is a [`modes!`](crate::modes) enum, `$plain` for the
+/// `$mode` for a parameter whose type is a [`modes!`](macro@crate::modes) enum, `$plain` for the
 /// FMI types (only the chosen expression is expanded).
 #[doc(hidden)]
 #[macro_export]

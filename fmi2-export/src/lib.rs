@@ -11,7 +11,7 @@
 //! - [`variables`]: the Rust side of a modelDescription, one [`Variable`] per scalar variable;
 //! - [`fmu_variables!`] ([`declare`]): one declaration per variable (or per array of
 //!   variables), from which a model's value references, variable table, parameter defaults and
-//!   parameter/input binding come; [`modes!`] ([`modes`]): a mode parameter's enum and named
+//!   parameter/input binding come; [`modes!`] ([`modes`](mod@modes)): a mode parameter's enum and named
 //!   values; [`blank`]: a parameter struct before its declared start values are bound;
 //! - [`check`]: the one message of an invalid value, and the bound on the internal steps of
 //!   one `fmi2DoStep`;

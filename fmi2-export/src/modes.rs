@@ -1,4 +1,4 @@
-//! Named values of an Integer parameter: [`modes!`](crate::modes) declares a mode enum and
+//! Named values of an Integer parameter: [`modes!`](macro@crate::modes) declares a mode enum and
 //! its items once.
 //!
 //! ```
@@ -42,7 +42,7 @@ pub struct Item {
     pub description: &'static str,
 }
 
-/// A mode enum declared with [`modes!`](crate::modes).
+/// A mode enum declared with [`modes!`](macro@crate::modes).
 pub trait Modes: Copy + 'static {
     /// The items in declaration order.
     const ITEMS: &'static [Item];
@@ -120,7 +120,7 @@ macro_rules! const_concat {
     }};
 }
 
-/// Declare a mode enum and its items once; see the [module documentation](crate::modes).
+/// Declare a mode enum and its items once; see the [module documentation](mod@crate::modes).
 #[macro_export]
 macro_rules! modes {
     (

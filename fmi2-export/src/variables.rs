@@ -54,7 +54,7 @@ pub struct Variable {
     /// (`declaredType`; `""`: none). Its unit (and items) are written on the type, not on
     /// the variable; every variable of one declared type has the same type, unit and items.
     pub declared_type: &'static str,
-    /// The named values of an Integer mode parameter ([`crate::modes`]) or of an Enumeration
+    /// The named values of an Integer mode parameter ([`crate::modes`](mod@crate::modes)) or of an Enumeration
     /// variable; empty otherwise.
     pub items: &'static [Item],
     /// An Enumeration variable (exchanged as Integer; the XML element is `<Enumeration>`, its
@@ -161,7 +161,7 @@ impl Variable {
         self
     }
 
-    /// Give an Integer variable named values ([`crate::modes`]): its `min` and `max` become
+    /// Give an Integer variable named values ([`crate::modes`](mod@crate::modes)): its `min` and `max` become
     /// the smallest and largest item.
     pub const fn modes(mut self, items: &'static [Item]) -> Self {
         self.items = items;

@@ -10,7 +10,7 @@ use fmi2_import::{DisplayUnit, ModelInfo, Result, Slave, VarInfo};
 use std::collections::HashMap;
 use std::sync::Arc;
 
-/// A model crate linked directly: [`fmi2_export::Instance`] with its log in a [`LogBuffer`].
+/// A model crate linked directly: [`fmi2_export::Instance`] with its log in a [`LogBuffer`](fmi2_import::LogBuffer).
 pub struct Linked<M: Model> {
     inst: Instance<M>,
     log: SharedLog,

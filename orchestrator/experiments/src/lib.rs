@@ -13,8 +13,8 @@
 //! - [`inertia`]: crank-referred inertia tables measured through `fes_bike` (eq. 5.3,
 //!   Appendix B);
 //! - [`fit`]: the force-drop indicator fitted to isometric data (eq. 2.6, Table 2.6);
-//! - [`reference`]: reference knee trajectories recorded in drive mode (chapter 3.2);
-//! - [`bench`]: how fast the co-simulation is, and what the FMI boundary costs, measured in
+//! - [`reference`](mod@reference): reference knee trajectories recorded in drive mode (chapter 3.2);
+//! - [`bench`](mod@bench): how fast the co-simulation is, and what the FMI boundary costs, measured in
 //!   this process (the command line adds FMPy's time and a child run's peak memory);
 //! - [`results`]: the README's results tables, every row of `orchestrator/results.toml` run
 //!   and rendered (`fescycle results`).

@@ -30,7 +30,7 @@
 //! - Jacobi: set every instance's inputs from the values at `t_k`, step all, read all.
 //!
 //! Input tables are evaluated once per step at `t_k` (or at their `x` variable's value at
-//! `t_k`). Each `record.every` steps the recorded values go to the [`Observer`]s. An
+//! `t_k`). Each `record.every` steps the recorded values go to the [`Observer`](crate::observe::Observer)s. An
 //! instance that returns `fmi2Discard` and reports `fmi2Terminated` ends the run cleanly:
 //! its last row is recorded at its last successful time and the run's status is
 //! "terminated by the FMU". Values are
