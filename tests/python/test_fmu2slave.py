@@ -1,6 +1,6 @@
 """Illegal calls and bad inputs through FMPy's low-level FMU2Slave.
 
-What the FMUs promise (fmi2-export/src/instance.rs and ffi.rs): every fmi2Error puts the
+What the FMUs promise (fmi2-export/src/instance/ and ffi/): every fmi2Error puts the
 instance into the Error state, from which fmi2Reset makes it usable again. FMPy 0.3.32 raises
 FMICallException (with .status) for every status above fmi2Warning, fmi2Discard included;
 `harness.call` turns that back into the status. Every error case ends by checking that the
@@ -228,8 +228,8 @@ def test_nonfinite_real_parameter(slave, variables):
 
 
 def test_invalid_parameter_fails_initialisation(slave, fmu_case, invalid_parameter):
-    """SPEC 9: an invalid parameter makes fmi2ExitInitializationMode fail with a message
-    naming it."""
+    """An invalid parameter makes fmi2ExitInitializationMode fail with a message naming it
+    (docs/design.md, section "FMI 2.0 behaviour of the FMUs")."""
     s = slave
     value = fmu_case.invalid[invalid_parameter]
     s.set_value(invalid_parameter, value)
