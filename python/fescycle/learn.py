@@ -237,14 +237,14 @@ def write_scenario(theta: np.ndarray, path: Path, policy: dict) -> None:
     text = "".join(lines_in)
     text = re.sub(r'^name = ".*"$', 'name = "learned stimulation pattern (CEM on fescycle.gym, law 3)"', text, count=1, flags=re.M)
     text = re.sub(r'^description = ".*"$', 'description = "fes_controller law 3 with the pattern fescycle.learn trained, on the ch4.5.2 set-up"', text, count=1, flags=re.M)
-    lines = ["law = 3                         # learned pattern: PW = clamp(B(theta) + G(theta) e, 0, 500 us);",
+    lines = ['law = "pattern"                 # learned pattern: PW = clamp(B(theta) + G(theta) e, 0, 500 us);',
              "# law 3 uses neither the push window nor the fuzzy gains below (kept from ch4.5.2); the",
              "# clutch logic and everything else is ch4.5.2's."]
     lines += [f"pattern_base_{k + 1} = {theta[k]:.6f}   # us at {30 * k} deg" for k in range(NODES)]
     lines += [f"pattern_gain_{k + 1} = {theta[NODES + k]:.6f}   # us per deg/s at {30 * k} deg" for k in range(NODES)]
-    new, n = re.subn(r"^law = 2 .*$", "\n".join(lines), text, count=1, flags=re.M)
+    new, n = re.subn(r'^law = "mamdani" .*$', "\n".join(lines), text, count=1, flags=re.M)
     if n != 1:
-        raise FescycleError("ch4.5.2's scenario has no `law = 2` line to replace")
+        raise FescycleError("ch4.5.2's scenario has no `law = \"mamdani\"` line to replace")
     path.write_text(head + new)
 
 
