@@ -1,14 +1,42 @@
 //! The message of an invalid value every model and the glue use,
 //! `"<name> = <value> <unit> is invalid: <why>"` (the glue checks each parameter's declared
-//! range with it; a model's `validate()` its rules across parameters), and the bound on the
-//! internal steps of one `fmi2DoStep`.
+//! range and items with it, and the binding of each value to its field; a model's
+//! `validate()` its rules across parameters), and the bound on the internal steps of one
+//! `fmi2DoStep`.
 
 use crate::variables::Num;
 
-/// The message for an invalid value.
-pub fn invalid(name: &str, value: f64, unit: &str, why: &str) -> String {
+/// A value as a message shows it: a Real through [`Num`], an Integer as an integer, a
+/// Boolean as `true`/`false`, a String quoted.
+pub trait ShowValue {
+    fn show(&self) -> String;
+}
+
+impl ShowValue for f64 {
+    fn show(&self) -> String {
+        Num(*self).to_string()
+    }
+}
+impl ShowValue for i32 {
+    fn show(&self) -> String {
+        self.to_string()
+    }
+}
+impl ShowValue for bool {
+    fn show(&self) -> String {
+        self.to_string()
+    }
+}
+impl ShowValue for &str {
+    fn show(&self) -> String {
+        format!("\"{self}\"")
+    }
+}
+
+/// The message for an invalid value (`unit` `""` for none).
+pub fn invalid<T: ShowValue>(name: &str, value: T, unit: &str, why: &str) -> String {
     let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
-    format!("{name} = {}{unit} is invalid: {why}", Num(value))
+    format!("{name} = {}{unit} is invalid: {why}", value.show())
 }
 
 /// The most internal steps (integrator steps, controller ticks) one `fmi2DoStep` may take,
@@ -40,6 +68,14 @@ mod tests {
         assert_eq!(invalid("gravity", -1.0, "m/s2", "allowed range [0, 100] m/s2"), "gravity = -1 m/s2 is invalid: allowed range [0, 100] m/s2");
         assert_eq!(invalid("gear_ratio", 0.0, "", "must be > 0"), "gear_ratio = 0 is invalid: must be > 0");
         assert_eq!(invalid("m", 1e300, "kg", "too large"), "m = 1e300 kg is invalid: too large");
+    }
+
+    #[test]
+    fn integers_booleans_and_strings_show_as_themselves() {
+        assert_eq!(invalid("law", i32::MIN, "", "allowed 1 (pid)"), "law = -2147483648 is invalid: allowed 1 (pid)");
+        assert_eq!(invalid("count", 1_000_000_000, "", "too many"), "count = 1000000000 is invalid: too many");
+        assert_eq!(invalid("enabled", true, "", "no"), "enabled = true is invalid: no");
+        assert_eq!(invalid("label", "x y", "", "no"), "label = \"x y\" is invalid: no");
     }
 
     #[test]

@@ -67,8 +67,8 @@
 //!   (for fields that are not FMU parameters). The start values and ranges are written here
 //!   only: the parameter struct derives no `Default` of its own, its physics sub-structs take
 //!   theirs from it, and a hand-written `validate()` keeps only rules across parameters (the
-//!   glue checks each declared range at fmi2ExitInitializationMode and when a tunable
-//!   parameter is set);
+//!   glue refuses a value outside a declared range, or not an item of a mode, at the
+//!   `fmi2Set*` call, and checks the start values again at fmi2ExitInitializationMode);
 //! - `pub fn bind_parameters(&Values, &mut P)`, `pub fn read_parameters(&Values) ->
 //!   Result<P, Vec<String>>` (from `P::default()`) and `pub fn read_inputs(&Values) ->
 //!   Result<I, Vec<String>>` (from `I::default()`): write each bound variable's current
@@ -80,7 +80,7 @@
 //! `cargo xtask md-draft <model> --write` for the XML (the committed files are exactly the
 //! draft); the modelDescription check of each model crate fails until the XML agrees.
 
-use crate::variables::{Num, Values, Variable};
+use crate::variables::{Values, Variable};
 
 /// Conversion of a variable's FMI value into the Rust field it is bound to.
 ///
@@ -128,37 +128,6 @@ impl Bind<&str> for String {
     fn bind(value: &str) -> Result<Self, String> {
         Ok(value.to_string())
     }
-}
-
-/// A value as a message shows it.
-pub trait ShowValue {
-    fn show(&self) -> String;
-}
-
-impl ShowValue for f64 {
-    fn show(&self) -> String {
-        Num(*self).to_string()
-    }
-}
-impl ShowValue for i32 {
-    fn show(&self) -> String {
-        self.to_string()
-    }
-}
-impl ShowValue for bool {
-    fn show(&self) -> String {
-        self.to_string()
-    }
-}
-impl ShowValue for &str {
-    fn show(&self) -> String {
-        format!("\"{self}\"")
-    }
-}
-
-/// `"<name> = <value> is invalid: <why>"`.
-pub fn invalid_value<T: ShowValue>(name: &str, value: &T, why: &str) -> String {
-    format!("{name} = {} is invalid: {why}", value.show())
 }
 
 /// The description from doc-comment text: the doc lines joined (each starts with the space
@@ -414,7 +383,7 @@ macro_rules! __fmu_bind_one {
         let raw = $crate::__fmu_get!($t, $v, $vr);
         match $crate::declare::Bind::bind(raw) {
             Ok(x) => $p.$($field).+ $([$idx])? = x,
-            Err(why) => $errors.push($crate::declare::invalid_value($name, &raw, &why)),
+            Err(why) => $errors.push($crate::check::invalid($name, raw, "", &why)),
         }
     };
 }

@@ -82,7 +82,8 @@ impl Context {
 ///
 /// The glue owns the FMI state machine, the [`Values`] of every variable (set and get are
 /// indexing by value reference), validation of what an importer sets (type, causality,
-/// variability, NaN/infinity), time bookkeeping and FMU state. The model only
+/// variability, NaN/infinity, a parameter's declared range and items, refused at the call
+/// that sets it), time bookkeeping and FMU state. The model only
 /// reads its parameters and inputs from `values` and writes its outputs there.
 ///
 /// `Clone + Serialize + DeserializeOwned` give fmi2Get/SetFMUstate and

@@ -30,7 +30,8 @@
 //! (`2 law: Law = Law::Mamdani => law;`) is an FMI Integer whose `min`/`max` are the smallest
 //! and largest item, whose description ends with [`Modes::TEXT`], and whose items the
 //! modelDescription lists in its `fescycle` vendor annotation ([`crate::md`]), so a master
-//! may set it by name (`law = "mamdani"`). Integer, not Enumeration: libcosim 0.11 does not
+//! may set it by name (`law = "mamdani"`). The glue refuses a value that is not an item at
+//! `fmi2SetInteger` ([`Variable::integer_refusal`](crate::Variable::integer_refusal)). Integer, not Enumeration: libcosim 0.11 does not
 //! list Enumeration variables, so a system setting `law` would lose it there.
 
 /// One named value: an item of a mode parameter or of an Enumeration type.

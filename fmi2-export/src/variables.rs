@@ -42,7 +42,8 @@ pub struct Variable {
     pub display_unit: &'static str,
     pub description: &'static str,
     /// Smallest allowed value (`min` attribute; `-inf`: none). The glue refuses a parameter
-    /// outside `[min, max]` at fmi2ExitInitializationMode (and a tunable one when it is set).
+    /// outside `[min, max]` at the `fmi2Set*` call that sets it, and a start value outside it
+    /// at fmi2ExitInitializationMode ([`Variable::real_refusal`], [`Variable::integer_refusal`]).
     pub min: f64,
     /// Largest allowed value (`max` attribute; `+inf`: none).
     pub max: f64,
@@ -59,7 +60,7 @@ pub struct Variable {
     pub items: &'static [Item],
     /// An Enumeration variable (exchanged as Integer; the XML element is `<Enumeration>`, its
     /// items those of the declared type): values outside the items are refused when set. A
-    /// mode parameter is an Integer with items (checked by its range and its binding).
+    /// mode parameter is an Integer with items: a value that is not one is refused when set too.
     pub enumeration: bool,
     /// `initial="exact"` on a non-input, non-parameter variable with a start value (the
     /// start value of a state): settable before `fmi2ExitInitializationMode`, a Known of the
@@ -179,10 +180,9 @@ impl Variable {
         self
     }
 
-    /// Whether `k` may be set: one of the items of an enumeration, any for others (a mode
-    /// parameter's value is checked by its range and its binding).
+    /// Whether `k` is one of the items (always true for a variable without items).
     pub fn is_item(&self, k: i32) -> bool {
-        !self.enumeration || self.items.iter().any(|i| i.value == k)
+        self.items.is_empty() || self.items.iter().any(|i| i.value == k)
     }
 
     /// The items as `name = value, ...` for messages.
@@ -213,12 +213,41 @@ impl Variable {
         x >= self.min && x <= self.max
     }
 
-    /// `[min, max] unit` for messages.
+    /// `[min, max] unit` for messages (an Integer's bounds as integers).
     pub fn range_text(&self) -> String {
         let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
-        let lo = if self.min.is_finite() { Num(self.min).to_string() } else { "-inf".into() };
-        let hi = if self.max.is_finite() { Num(self.max).to_string() } else { "inf".into() };
-        format!("[{lo}, {hi}]{unit}")
+        let bound = |x: f64, none: &str| match (x.is_finite(), self.ty) {
+            (false, _) => none.to_string(),
+            (true, VarType::Integer) => format!("{}", x as i64),
+            (true, _) => Num(x).to_string(),
+        };
+        format!("[{}, {}]{unit}", bound(self.min, "-inf"), bound(self.max, "inf"))
+    }
+
+    /// Why the Real `x` is refused for this variable (`None`: allowed): outside `[min, max]`.
+    /// The message names the variable, the value and the range.
+    pub fn real_refusal(&self, x: f64) -> Option<String> {
+        (!self.in_range(x)).then(|| crate::check::invalid(self.name, x, self.unit, &format!("allowed range {}", self.range_text())))
+    }
+
+    /// Why the Integer `k` is refused for this variable (`None`: allowed): not one of the
+    /// items of a mode parameter or an enumeration, or outside `[min, max]`. The message names
+    /// the variable, the value (as an integer) and the items or the range, e.g.
+    /// `"law = 9 is invalid: allowed 1 (pid), 2 (mamdani), 3 (pattern)"`.
+    pub fn integer_refusal(&self, k: i32) -> Option<String> {
+        let why = if !self.is_item(k) {
+            let allowed = crate::modes::allowed(self.items);
+            if self.enumeration {
+                format!("not an item of its enumeration {}: {allowed}", self.declared_type)
+            } else {
+                allowed
+            }
+        } else if !self.in_range(k as f64) {
+            format!("allowed range {}", self.range_text())
+        } else {
+            return None;
+        };
+        Some(crate::check::invalid(self.name, k, self.unit, &why))
     }
 
     /// Declare the unit (a name of `<UnitDefinitions>`, e.g. `"N.m"`).

@@ -63,6 +63,10 @@ impl Model for Lag {
         if self.tau <= 0.0 {
             return Err(format!("parameter tau = {} must be > 0", self.tau));
         }
+        // A rule of the model that the declared range does not express.
+        if self.tau > 99.0 {
+            return Err(format!("parameter tau = {} must be below 99", self.tau));
+        }
         self.write(v);
         Ok(())
     }
@@ -90,6 +94,9 @@ impl Lag {
         v.set_boolean(vr::POSITIVE, self.y > 0.0);
     }
 }
+
+/// A `tau` inside its declared range that the model's own rule refuses at initialisation.
+const LAG_TAU_REFUSED: f64 = 99.5;
 
 fn ready() -> Instance<Lag> {
     let mut i = Instance::<Lag>::new("lag");
@@ -138,6 +145,8 @@ fn illegal_calls_return_error_and_reset_recovers() {
         ("unknown value reference", |i| i.set_real(&[9999], &[1.0])),
         ("wrong type", |i| i.set_integer(&[vr::U], &[1])),
         ("NaN input", |i| i.set_real(&[vr::U], &[f64::NAN])),
+        ("parameter below its minimum", |i| i.set_real(&[vr::TAU], &[1e-12])),
+        ("mode parameter not an item", |i| i.set_integer(&[vr::MODE], &[9])),
         ("infinite input", |i| i.set_real(&[vr::U], &[f64::INFINITY])),
         ("cancelStep", |i| i.cancel_step()),
     ];
@@ -193,13 +202,21 @@ fn parameters_fixed_after_init_tunable_allowed() {
 }
 
 #[test]
-fn invalid_parameter_fails_initialisation_with_its_name() {
+fn invalid_parameter_is_refused_with_its_name() {
     let mut i = Instance::<Lag>::new("lag");
-    i.set_real(&[vr::TAU], &[-1.0]);
+    assert_eq!(i.set_real(&[vr::TAU], &[-1.0]), Status::Error);
+    let msg = &i.log_messages().last().unwrap().2;
+    assert!(msg.contains("tau") && msg.contains("-1"), "{msg}");
+}
+
+#[test]
+fn a_rule_of_the_model_fails_initialisation_with_its_name() {
+    let mut i = Instance::<Lag>::new("lag");
+    assert_eq!(i.set_real(&[vr::TAU], &[LAG_TAU_REFUSED]), Status::Ok, "inside the declared range");
     i.enter_initialization_mode();
     assert_eq!(i.exit_initialization_mode(), Status::Error);
     let msg = &i.log_messages().last().unwrap().2;
-    assert!(msg.contains("tau") && msg.contains("-1"), "{msg}");
+    assert!(msg.contains("fmi2ExitInitializationMode: parameter tau = 99.5 must be below 99"), "{msg}");
 }
 
 #[test]
@@ -309,13 +326,19 @@ fn model_description_draft_checks_and_detects_drift() {
 
 static LOGGED: std::sync::Mutex<Vec<(usize, c_int, String)>> = std::sync::Mutex::new(Vec::new());
 
+/// The messages the C-layer instances logged (each tagged with its environment).
+fn c_log() -> std::sync::MutexGuard<'static, Vec<(usize, c_int, String)>> {
+    LOGGED.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 /// Defining a C-variadic function is unstable in Rust, so the test logger takes the one
 /// argument the glue passes after the "%s" format as a sixth parameter: on x86_64 System V
 /// (the only platform this project ships) both land in the same register.
 unsafe extern "C" fn logger_fixed(env: *mut c_void, _name: *const c_char, status: c_int, _cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
     assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s");
     let text = CStr::from_ptr(msg).to_string_lossy().into_owned();
-    LOGGED.lock().unwrap().push((env as usize, status, text));
+    // A failed assertion of another test while it held the lock must not abort this one.
+    c_log().push((env as usize, status, text));
 }
 
 fn callbacks(env: usize) -> ffi::Fmi2CallbackFunctions {
@@ -344,7 +367,7 @@ fn c_layer_instantiate_checks_and_logs_with_environment() {
         // fmi2Instantiate: the glue copied it.
         let c = c_instance(42);
         assert_eq!(ffi::do_step::<Lag>(c, 0.0, 0.1, 0), Status::Error as c_int);
-        let logged = LOGGED.lock().unwrap().iter().any(|(env, st, m)| *env == 42 && *st == 3 && m.contains("fmi2DoStep"));
+        let logged = c_log().iter().any(|(env, st, m)| *env == 42 && *st == 3 && m.contains("fmi2DoStep"));
         assert!(logged, "error logged with the caller's environment");
         assert_eq!(ffi::reset::<Lag>(c), 0);
         let vr = [vr::U];
@@ -413,18 +436,119 @@ fn logged(i: &Instance<Lag>, needle: &str) -> bool {
     i.log_messages().iter().any(|m| m.2.contains(needle))
 }
 
+/// `tau` as the instance holds it (getters are legal in the Error state, for diagnosis).
+fn stored_tau_and_gain(i: &mut Instance<Lag>) -> [f64; 2] {
+    let mut o = [0.0; 2];
+    assert_eq!(i.get_real(&[vr::TAU, vr::GAIN], &mut o), Status::Ok);
+    o
+}
+
 #[test]
-fn a_parameter_outside_its_declared_range_fails_initialisation_naming_the_range() {
+fn a_parameter_outside_its_declared_range_is_refused_at_the_call_naming_the_range() {
+    // Before and in Initialization Mode: fmi2Error at the set call, the value not stored.
+    for init_mode in [false, true] {
+        let mut i = Instance::<Lag>::new("lag");
+        i.setup_experiment(0.0, None);
+        if init_mode {
+            i.enter_initialization_mode();
+        }
+        assert_eq!(i.set_real(&[vr::TAU], &[1e-12]), Status::Error, "init mode {init_mode}");
+        assert!(logged(&i, "fmi2SetReal: tau = 1e-12 s is invalid: allowed range [0.001, 100] s"), "{:?}", i.log_messages());
+        assert_eq!(i.state(), State::Error);
+        assert_eq!(stored_tau_and_gain(&mut i), [0.5, 2.0], "the stored value is unchanged");
+    }
+    // One refused value refuses the whole call: the valid gain before it is not stored either.
     let mut i = Instance::<Lag>::new("lag");
-    i.setup_experiment(0.0, None);
-    assert_eq!(i.set_real(&[vr::TAU], &[1e-12]), Status::Ok, "parameters may be set freely before initialisation");
-    i.enter_initialization_mode();
-    assert_eq!(i.exit_initialization_mode(), Status::Error);
-    assert!(logged(&i, "tau = 1e-12 s is invalid: allowed range [0.001, 100] s"), "{:?}", i.log_messages());
+    assert_eq!(i.set_real(&[vr::GAIN, vr::TAU], &[3.0, 1e3]), Status::Error);
+    assert!(logged(&i, "tau = 1000 s is invalid: allowed range [0.001, 100] s"), "{:?}", i.log_messages());
+    assert_eq!(stored_tau_and_gain(&mut i), [0.5, 2.0]);
+    // The bounds themselves are allowed.
+    let mut i = Instance::<Lag>::new("lag");
+    assert_eq!(i.set_real(&[vr::TAU, vr::TAU], &[1e-3, 100.0]), Status::Ok);
     // A tunable parameter is checked when it is set during the run.
     let mut i = ready();
     assert_eq!(i.set_real(&[vr::GAIN], &[1e301]), Status::Error);
     assert!(logged(&i, "gain = 1e301 is invalid: allowed range [-1e300, 1e300]"), "{:?}", i.log_messages());
+    assert_eq!(stored_tau_and_gain(&mut i), [0.5, 2.0]);
+}
+
+#[test]
+fn a_mode_parameter_refuses_a_value_that_is_not_an_item_at_the_call() {
+    for k in [i32::MIN, i32::MAX, -1, 0, 3] {
+        let mut i = Instance::<Lag>::new("lag");
+        assert_eq!(i.set_integer(&[vr::MODE], &[k]), Status::Error, "mode = {k}");
+        let want = format!("fmi2SetInteger: mode = {k} is invalid: allowed 1 (normal), 2 (panic)");
+        assert!(logged(&i, &want), "{want}: {:?}", i.log_messages());
+        let mut got = [0];
+        assert_eq!(i.get_integer(&[vr::MODE], &mut got), Status::Ok);
+        assert_eq!(got, [1], "mode = {k}: the stored value is unchanged");
+    }
+    let mut i = Instance::<Lag>::new("lag");
+    i.enter_initialization_mode();
+    assert_eq!(i.set_integer(&[vr::MODE], &[2]), Status::Ok, "an item");
+}
+
+// ----- values that arrive as start values: the checks at initialisation -----
+
+/// `Lag` with a table whose start values break its declared range and items, and an Integer
+/// parameter with a range but no items (`count`): what the initialisation check is for.
+#[derive(Clone, Serialize, Deserialize)]
+struct OddStarts(Lag);
+
+const COUNT: u32 = 5;
+
+const ODD_VARS: &[Variable] = &[
+    Variable::parameter(vr::TAU, "tau", Start::Real(1e-12), "s", "time constant").min(1e-3).max(100.0),
+    Variable::parameter(vr::GAIN, "gain", Start::Real(2.0), "", "gain"),
+    Variable::parameter(vr::MODE, "mode", Start::Integer(i32::MIN), "", "mode").modes(<LagMode as fmi2_export::Modes>::ITEMS),
+    Variable::parameter(COUNT, "count", Start::Integer(0), "", "a ranged Integer").min(0.0).max(10.0),
+    Variable::input(vr::U, "u", Start::Real(0.0), "rad", "input"),
+    Variable::output(vr::Y, "y", VarType::Real, "rad", "output"),
+    Variable::output(vr::STEPS, "steps", VarType::Integer, "", "steps taken"),
+    Variable::output(vr::POSITIVE, "positive", VarType::Boolean, "", "y > 0"),
+];
+
+impl Model for OddStarts {
+    const MODEL_IDENTIFIER: &'static str = "odd_starts";
+    const GUID: &'static str = "{00000000-0000-0000-0000-00000000002b}";
+    const DESCRIPTION: &'static str = "test lag with start values outside their range";
+    const VARIABLES: &'static [Variable] = ODD_VARS;
+    fn new() -> Self {
+        OddStarts(Lag::new())
+    }
+    fn initialize(&mut self, v: &mut Values, t0: f64, ctx: &mut Context) -> Result<(), String> {
+        self.0.initialize(v, t0, ctx)
+    }
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, ctx: &mut Context) -> Result<(), String> {
+        self.0.do_step(v, t, h, ctx)
+    }
+}
+
+#[test]
+fn start_values_outside_the_range_or_items_fail_initialisation_integers_shown_as_integers() {
+    let mut i = Instance::<OddStarts>::new("odd");
+    i.setup_experiment(0.0, None);
+    i.enter_initialization_mode();
+    let mut y = [0.0];
+    assert_eq!(i.get_real(&[vr::Y], &mut y), Status::Error, "the outputs of Initialization Mode check the parameters too");
+    let want = "invalid parameters: tau = 1e-12 s is invalid: allowed range [0.001, 100] s; mode = -2147483648 is invalid: allowed 1 (normal), 2 (panic)";
+    assert!(i.log_messages().iter().any(|m| m.2 == format!("fmi2GetReal: {want}")), "{:?}", i.log_messages());
+    let mut i = Instance::<OddStarts>::new("odd");
+    i.enter_initialization_mode();
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    assert!(i.log_messages().iter().any(|m| m.2 == format!("fmi2ExitInitializationMode: {want}")), "{:?}", i.log_messages());
+}
+
+#[test]
+fn an_integer_outside_its_range_is_refused_showing_integers() {
+    for (k, ok) in [(0, true), (10, true), (11, false), (-1, false), (i32::MIN, false), (i32::MAX, false)] {
+        let mut i = Instance::<OddStarts>::new("odd");
+        assert_eq!(i.set_integer(&[COUNT], &[k]), if ok { Status::Ok } else { Status::Error }, "count = {k}");
+        if !ok {
+            let want = format!("fmi2SetInteger: count = {k} is invalid: allowed range [0, 10]");
+            assert!(i.log_messages().iter().any(|m| m.2 == want), "{want}: {:?}", i.log_messages());
+        }
+    }
 }
 
 #[test]
@@ -504,8 +628,34 @@ fn a_category_that_is_not_utf8_is_named_as_such() {
         let bad = CString::new(vec![b'l', b'o', b'g', 0xff, 0xfe]).unwrap();
         let cats = [bad.as_ptr()];
         assert_eq!(ffi::set_debug_logging::<Lag>(c, 1, 1, cats.as_ptr()), 3);
-        let said = LOGGED.lock().unwrap().iter().any(|(env, _, m)| *env == 11 && m.contains("category 0 is not UTF-8 text"));
-        assert!(said, "{:?}", LOGGED.lock().unwrap());
+        let said = c_log().iter().any(|(env, _, m)| *env == 11 && m.contains("category 0 is not UTF-8 text"));
+        assert!(said, "{:?}", c_log());
+        ffi::free_instance::<Lag>(c);
+    }
+}
+
+#[test]
+fn a_refused_set_is_logged_through_the_importers_logger() {
+    unsafe {
+        let c = c_instance(13);
+        let vrs = [vr::MODE];
+        assert_eq!(ffi::set_integer::<Lag>(c, vrs.as_ptr(), 1, [9].as_ptr()), 3);
+        let mut got = [0];
+        assert_eq!(ffi::get_integer::<Lag>(c, vrs.as_ptr(), 1, got.as_mut_ptr()), 0);
+        assert_eq!(got, [1]);
+        let vr_tau = [vr::TAU];
+        assert_eq!(ffi::reset::<Lag>(c), 0);
+        assert_eq!(ffi::set_real::<Lag>(c, vr_tau.as_ptr(), 1, [1e308].as_ptr()), 3);
+        let log = c_log();
+        let mine: Vec<&String> = log.iter().filter(|(env, st, _)| *env == 13 && *st == 3).map(|m| &m.2).collect();
+        assert_eq!(
+            mine,
+            [
+                "fmi2SetInteger: mode = 9 is invalid: allowed 1 (normal), 2 (panic)",
+                "fmi2SetReal: tau = 1e308 s is invalid: allowed range [0.001, 100] s"
+            ]
+        );
+        drop(log);
         ffi::free_instance::<Lag>(c);
     }
 }

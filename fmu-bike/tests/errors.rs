@@ -1,9 +1,22 @@
-//! Bad inputs and parameters give fmi2Error with a clear log line; fmi2Reset recovers.
+//! Bad inputs and parameters give fmi2Error with a clear log line (a value outside its
+//! declared range or items at the call that sets it, a rule across parameters at
+//! initialisation); fmi2Reset recovers.
 
 mod common;
 use common::*;
 use fmi2_export::{Instance, Status};
-use fmu_bike::fmu::{vr, BikeFmu};
+use fmu_bike::fmu::{vr, BikeFmu, VARIABLES};
+
+/// Whether `p` lies outside its variable's declared range or items, so that the call that
+/// sets it refuses it (else only a rule of the model can refuse it, at initialisation).
+fn outside_its_declaration(p: P) -> bool {
+    let var = |r: u32| VARIABLES.iter().find(|v| v.vr == r).unwrap();
+    match p {
+        P::R(r, x) => !var(r).in_range(x),
+        P::I(r, k) => !var(r).is_item(k) || !var(r).in_range(k as f64),
+        P::B(..) => false,
+    }
+}
 
 fn last_error(inst: &Instance<BikeFmu>) -> String {
     inst.log_messages()
@@ -26,7 +39,7 @@ fn usable_after_reset(inst: &mut Instance<BikeFmu>) {
 }
 
 #[test]
-fn invalid_parameters_fail_initialisation_naming_the_parameter() {
+fn invalid_parameters_are_refused_naming_the_parameter() {
     let cases: Vec<(P, &str)> = vec![
         (P::R(vr::body_mass, -70.0), "body_mass"),
         (P::R(vr::body_mass, -1.0), "body_mass = -1"),
@@ -47,13 +60,21 @@ fn invalid_parameters_fail_initialisation_naming_the_parameter() {
         (P::R(vr::clutch_time_constant, 0.0), "clutch_time_constant"),
     ];
     let mut inst = Instance::<BikeFmu>::new("bike");
+    let mut refused_when_set = 0;
     for (p, name) in cases {
         assert_eq!(inst.reset(), Status::Ok);
-        assert_eq!(init(&mut inst, &[p]), Status::Error, "{name} accepted");
+        let status = if outside_its_declaration(p) {
+            refused_when_set += 1;
+            set(&mut inst, &[p])
+        } else {
+            init(&mut inst, &[p])
+        };
+        assert_eq!(status, Status::Error, "{name} accepted");
         let msg = last_error(&inst);
         assert!(msg.contains(name) && msg.contains("invalid"), "{name}: {msg}");
         usable_after_reset(&mut inst);
     }
+    assert_eq!(refused_when_set, 16, "all but the clutch currents' rule are declared ranges or items");
 }
 
 #[test]

@@ -18,8 +18,13 @@ fn last_log(inst: &Instance<ControllerFmu>) -> String {
     inst.log_messages().iter().map(|(_, _, m)| m.clone()).collect::<Vec<_>>().join("\n")
 }
 
+/// `vals` refused naming `needle`: by the set call when one lies outside its declared range,
+/// else by a rule of the model at fmi2ExitInitializationMode.
 fn expect_init_failure(vrs: &[u32], vals: &[f64], needle: &str) {
-    let (inst, s) = ready(|i| assert_eq!(i.set_real(vrs, vals), Status::Ok));
+    let declared = |r: u32| fmu_controller::fmu::VARIABLES.iter().find(|v| v.vr == r).unwrap();
+    let outside = vrs.iter().zip(vals).any(|(&r, &x)| !declared(r).in_range(x));
+    let want = if outside { Status::Error } else { Status::Ok };
+    let (inst, s) = ready(|i| assert_eq!(i.set_real(vrs, vals), want, "fmi2SetReal for {needle}"));
     assert_eq!(s, Status::Error, "expected failure for {needle}");
     let log = last_log(&inst);
     assert!(log.contains(needle), "log does not name {needle}: {log}");
@@ -63,13 +68,13 @@ fn invalid_parameters_fail_initialisation_naming_them() {
     });
     assert_eq!(s, Status::Error);
     assert!(last_log(&inst).contains("overlaps"));
-    // A value above the last clutch logic (the range follows the declared items).
+    // A value above the last clutch logic: refused when set, naming the declared items.
     let last = ClutchLogicKind::ITEMS.iter().map(|i| i.value).max().unwrap();
     let (inst, s) = ready(|i| {
-        i.set_integer(&[vr::clutch_logic], &[last + 4]);
+        assert_eq!(i.set_integer(&[vr::clutch_logic], &[last + 4]), Status::Error);
     });
     assert_eq!(s, Status::Error);
-    let want = format!("clutch_logic = {} is invalid: allowed range [0, {last}]", last + 4);
+    let want = format!("clutch_logic = {} is invalid: {}", last + 4, fmi2_export::modes::allowed(ClutchLogicKind::ITEMS));
     assert!(last_log(&inst).contains(&want), "{}", last_log(&inst));
     let (inst, _) = ready(|i| assert_eq!(i.set_real(&[vr::pattern_base[0]], &[f64::NAN]), Status::Error));
     assert!(last_log(&inst).contains("value NaN for 'pattern_base_1' (vr 41) is not a finite number"), "{}", last_log(&inst));

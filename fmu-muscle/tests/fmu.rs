@@ -129,10 +129,32 @@ fn pulse_width_above_limit_clamped_with_one_warning() {
     assert_eq!(get(&mut a, vr::vs_force), get(&mut b, vr::vs_force));
 }
 
+fn errors(inst: &Instance<MuscleFmu>) -> String {
+    inst.log_messages().iter().filter(|m| m.0 == Status::Error).map(|m| m.2.clone()).collect::<Vec<_>>().join("\n")
+}
+
+/// The errors that refuse `reals` and `ints`: each value outside its declared range or items
+/// is refused by its own set call (on an instance of its own, so that every one is named);
+/// when none is, initialising with them all must fail (a rule across parameters).
 fn init_error(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> String {
+    let declared = |r: u32| VARIABLES.iter().find(|v| v.vr == r).unwrap();
+    let mut refused = Vec::new();
+    for &(r, x) in reals.iter().filter(|&&(r, x)| !declared(r).in_range(x)) {
+        let mut inst = Instance::<MuscleFmu>::new("m");
+        assert_eq!(inst.set_real(&[r], &[x]), Status::Error, "{} = {x}", declared(r).name);
+        refused.push(errors(&inst));
+    }
+    for &(r, k) in ints.iter().filter(|&&(r, k)| !declared(r).is_item(k) || !declared(r).in_range(k as f64)) {
+        let mut inst = Instance::<MuscleFmu>::new("m");
+        assert_eq!(inst.set_integer(&[r], &[k]), Status::Error, "{} = {k}", declared(r).name);
+        refused.push(errors(&inst));
+    }
+    if !refused.is_empty() {
+        return refused.join("\n");
+    }
     let (inst, s) = ready("m", reals, ints);
     assert_eq!(s, Status::Error);
-    inst.log_messages().iter().filter(|m| m.0 == Status::Error).map(|m| m.2.clone()).collect::<Vec<_>>().join("\n")
+    errors(&inst)
 }
 
 #[test]

@@ -168,8 +168,9 @@ fn documentation(m: &md::ModelDescription) -> String {
 <p>FMI 2.0 Co-Simulation FMU of the fescycle project (open FES-cycling co-simulation). GUID <code>{guid}</code>.
 Every value is SI (angles in rad, speeds in rad/s; display units deg and rpm are declared), except
 stimulation pulse width in microseconds and frequency in Hz. Set parameters before
-<code>fmi2ExitInitializationMode</code> (tunable ones also between steps); invalid parameters make
-<code>fmi2ExitInitializationMode</code> fail with a message naming them.
+<code>fmi2ExitInitializationMode</code> (tunable ones also between steps); a value outside a
+parameter's range, or not one of a mode parameter's items, makes the <code>fmi2Set*</code> call
+fail, and an invalid combination <code>fmi2ExitInitializationMode</code>, with a message naming them.
 FMU state get/set/serialize is supported; directional and output derivatives are not.</p>
 <table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>start</th><th>unit</th><th>description</th></tr>
 {rows}</table>

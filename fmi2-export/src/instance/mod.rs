@@ -15,7 +15,8 @@
 //! the calls are grouped by job:
 //! - [`lifecycle`]: set-up, initialisation, `fmi2DoStep`, termination, reset;
 //! - [`values`]: get and set of the four base types, with the checks on value references,
-//!   causality, ranges and finite outputs;
+//!   causality, values (finite, a parameter's range and items, refused at the set call) and
+//!   finite outputs;
 //! - [`logging`]: the log categories, where messages go ([`LogSink`]), `fmi2SetDebugLogging`;
 //! - [`fmu_state`]: saved FMU states ([`Snapshot`]) and their serialisation;
 //! - [`status`]: the status family (`fmi2GetRealStatus`, ...).

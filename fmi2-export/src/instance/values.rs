@@ -1,11 +1,12 @@
 //! Get and set of the four base types: which value references exist and may be set in which
-//! state (FMI 2.0 section 4.2.4), the values' checks (finite, in range, an item of the
-//! enumeration), parameter ranges at initialisation, finite outputs after every model call,
-//! and the outputs of Initialization Mode.
+//! state (FMI 2.0 section 4.2.4), the values' checks at the call that sets them (finite; a
+//! parameter in its declared range, a mode parameter or an enumeration one of its items),
+//! the same checks on the parameters at initialisation (start values), finite outputs after
+//! every model call, and the outputs of Initialization Mode.
 
 use super::{panic_text, Instance, State};
 use crate::model::Model;
-use crate::variables::{Causality, Num, VarType, Variability};
+use crate::variables::{Causality, Num, Values, VarType, Variability, Variable};
 use fmi2_spec::Status;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -13,7 +14,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 #[derive(Clone)]
 pub(super) struct VarIndex {
     by_type: [Vec<u32>; 4],
-    /// Parameters with a declared `min` or `max` (indices into the table).
+    /// Parameters with a declared `min` or `max`, or items (indices into the table).
     ranged: Vec<usize>,
     /// Real outputs (indices into the table), checked for finite values after every call.
     real_outputs: Vec<usize>,
@@ -33,7 +34,7 @@ impl VarIndex {
         let ranged = (0..M::VARIABLES.len())
             .filter(|&i| {
                 let v = &M::VARIABLES[i];
-                v.causality == Causality::Parameter && (v.min.is_finite() || v.max.is_finite())
+                v.causality == Causality::Parameter && (v.min.is_finite() || v.max.is_finite() || !v.items.is_empty())
             })
             .collect();
         let real_outputs = (0..M::VARIABLES.len())
@@ -92,19 +93,19 @@ impl<M: Model> Instance<M> {
         Ok(i)
     }
 
-    /// Every parameter with a declared range lies in it (else one message naming each).
+    /// Every parameter with a declared range or items has an allowed value (else one message
+    /// naming each): `fmi2Set*` refuses such a value at the call, so this catches start values
+    /// (and values restored from an FMU state of another build).
     pub(super) fn check_parameter_ranges(&self) -> Result<(), String> {
         let mut errs = Vec::new();
         for &i in &self.index.ranged {
             let v = &M::VARIABLES[i];
-            let x = match v.ty {
-                VarType::Real => self.values.real(v.vr),
-                VarType::Integer => self.values.integer(v.vr) as f64,
-                _ => continue,
+            let refusal = match v.ty {
+                VarType::Real => v.real_refusal(self.values.real(v.vr)),
+                VarType::Integer => v.integer_refusal(self.values.integer(v.vr)),
+                _ => None,
             };
-            if !v.in_range(x) {
-                errs.push(crate::check::invalid(v.name, x, v.unit, &format!("allowed range {}", v.range_text())));
-            }
+            errs.extend(refusal);
         }
         if errs.is_empty() {
             Ok(())
@@ -180,79 +181,67 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2SetReal`. NaN and infinite values are rejected.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+    /// The frame of every `fmi2Set*`: each value reference must be settable in this state and
+    /// each value allowed (`refusal`: why not), all checked before any value is stored, so a
+    /// refused call leaves every stored value as it was.
+    fn set<T: Copy>(
+        &mut self,
+        function: &str,
+        ty: VarType,
+        (vrs, values): (&[u32], &[T]),
+        refusal: impl Fn(&Variable, u32, T) -> Option<String>,
+        store: impl Fn(&mut Values, u32, T),
+    ) -> Status {
         let r = (|| {
             Self::check_lengths(vrs.len(), values.len())?;
             for (&vr, &x) in vrs.iter().zip(values) {
-                let i = self.settable(VarType::Real, vr)?;
-                let v = &M::VARIABLES[i];
-                if !x.is_finite() {
-                    return Err(format!("value {x} for '{}' (vr {vr}) is not a finite number", v.name));
+                let i = self.settable(ty, vr)?;
+                if let Some(why) = refusal(&M::VARIABLES[i], vr, x) {
+                    return Err(why);
                 }
-                if self.state == State::StepComplete && v.causality == Causality::Parameter && !v.in_range(x) {
-                    return Err(crate::check::invalid(v.name, x, v.unit, &format!("allowed range {}", v.range_text())));
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                if let Some(i) = self.index.get(ty, vr) {
+                    store(&mut self.values, vr, x);
+                    self.after_set(i);
                 }
-                self.values.set_real(vr, x);
-                self.after_set(i);
             }
             Ok(Status::Ok)
         })();
-        self.finish("fmi2SetReal", r)
+        self.finish(function, r)
     }
 
-    /// `fmi2SetInteger`.
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        let r = (|| {
-            Self::check_lengths(vrs.len(), values.len())?;
-            for (&vr, &x) in vrs.iter().zip(values) {
-                let i = self.settable(VarType::Integer, vr)?;
-                let v = &M::VARIABLES[i];
-                if !v.is_item(x) {
-                    return Err(format!(
-                        "value {x} for '{}' (vr {vr}) is not an item of its enumeration {} ({})",
-                        v.name,
-                        v.declared_type,
-                        v.items_text()
-                    ));
-                }
-                if self.state == State::StepComplete && v.causality == Causality::Parameter && !v.in_range(x as f64) {
-                    return Err(crate::check::invalid(v.name, x as f64, v.unit, &format!("allowed range {}", v.range_text())));
-                }
-                self.values.set_integer(vr, x);
-                self.after_set(i);
+    /// `fmi2SetReal`: NaN and infinite values are refused, and a parameter outside its
+    /// declared `[min, max]`.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        let refusal = |v: &Variable, vr: u32, x: f64| {
+            if !x.is_finite() {
+                Some(format!("value {x} for '{}' (vr {vr}) is not a finite number", v.name))
+            } else {
+                (v.causality == Causality::Parameter).then(|| v.real_refusal(x)).flatten()
             }
-            Ok(Status::Ok)
-        })();
-        self.finish("fmi2SetInteger", r)
+        };
+        self.set("fmi2SetReal", VarType::Real, (vrs, values), refusal, Values::set_real)
+    }
+
+    /// `fmi2SetInteger`: a value that is not an item of an enumeration is refused, and a
+    /// parameter's value that is not one of its items (a mode parameter) or outside its
+    /// declared `[min, max]`.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        let refusal = |v: &Variable, _: u32, k: i32| {
+            (v.causality == Causality::Parameter || v.enumeration).then(|| v.integer_refusal(k)).flatten()
+        };
+        self.set("fmi2SetInteger", VarType::Integer, (vrs, values), refusal, Values::set_integer)
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
-        let r = (|| {
-            Self::check_lengths(vrs.len(), values.len())?;
-            for (&vr, &x) in vrs.iter().zip(values) {
-                let i = self.settable(VarType::Boolean, vr)?;
-                self.values.set_boolean(vr, x);
-                self.after_set(i);
-            }
-            Ok(Status::Ok)
-        })();
-        self.finish("fmi2SetBoolean", r)
+        self.set("fmi2SetBoolean", VarType::Boolean, (vrs, values), |_, _, _| None, Values::set_boolean)
     }
 
     /// `fmi2SetString`.
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Status {
-        let r = (|| {
-            Self::check_lengths(vrs.len(), values.len())?;
-            for (&vr, &x) in vrs.iter().zip(values) {
-                let i = self.settable(VarType::String, vr)?;
-                self.values.set_string(vr, x);
-                self.after_set(i);
-            }
-            Ok(Status::Ok)
-        })();
-        self.finish("fmi2SetString", r)
+        self.set("fmi2SetString", VarType::String, (vrs, values), |_, _, _| None, |v, vr, x| v.set_string(vr, x))
     }
 
     fn gettable(&self, ty: VarType, vr: u32) -> Result<(), String> {
