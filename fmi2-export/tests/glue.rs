@@ -628,7 +628,25 @@ fn a_category_that_is_not_utf8_is_named_as_such() {
         let bad = CString::new(vec![b'l', b'o', b'g', 0xff, 0xfe]).unwrap();
         let cats = [bad.as_ptr()];
         assert_eq!(ffi::set_debug_logging::<Lag>(c, 1, 1, cats.as_ptr()), 3);
-        let said = c_log().iter().any(|(env, _, m)| *env == 11 && m.contains("category 0 is not UTF-8 text"));
+        let said = c_log().iter().any(|(env, _, m)| *env == 11 && m.contains("category 0 is not valid UTF-8 text (\"log\u{fffd}\u{fffd}\")"));
+        assert!(said, "{:?}", c_log());
+        ffi::free_instance::<Lag>(c);
+    }
+}
+
+#[test]
+fn a_string_that_is_not_utf8_or_null_is_named_with_its_value_reference() {
+    unsafe {
+        let c = c_instance(12);
+        let vrs = [vr::LABEL];
+        let bad = CString::new(vec![0xff, 0xfe, 0x80, b'a', b'b', b'c']).unwrap();
+        assert_eq!(ffi::set_string::<Lag>(c, vrs.as_ptr(), 1, [bad.as_ptr()].as_ptr()), 3);
+        let want = "fmi2SetString: the value for value reference 4 is not valid UTF-8 text (\"\u{fffd}\u{fffd}\u{fffd}abc\")";
+        let said = c_log().iter().any(|(env, st, m)| *env == 12 && *st == 3 && m == want);
+        assert!(said, "{want}: {:?}", c_log());
+        assert_eq!(ffi::reset::<Lag>(c), 0);
+        assert_eq!(ffi::set_string::<Lag>(c, vrs.as_ptr(), 1, [std::ptr::null()].as_ptr()), 3);
+        let said = c_log().iter().any(|(env, _, m)| *env == 12 && m == "fmi2SetString: the value for value reference 4 is NULL");
         assert!(said, "{:?}", c_log());
         ffi::free_instance::<Lag>(c);
     }

@@ -11,16 +11,23 @@ pub(super) fn to_cstring(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
-/// A C string argument as UTF-8 text; `None` for NULL or text that is not UTF-8.
+/// A C string argument as UTF-8 text, else why not, to follow the argument's name in a
+/// message: `"is NULL"` or `"is not valid UTF-8 text (\"\u{fffd}abc\")"` (the bytes read
+/// leniently, at most 40 characters of them).
 ///
 /// # Safety
 /// `p` must be NULL or a valid NUL-terminated string that outlives `'a`.
-pub(super) unsafe fn opt_str<'a>(p: *const c_char) -> Option<&'a str> {
+pub(super) unsafe fn text<'a>(p: *const c_char) -> Result<&'a str, String> {
     if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
+        return Err("is NULL".into());
     }
+    let bytes = CStr::from_ptr(p).to_bytes();
+    std::str::from_utf8(bytes).map_err(|_| {
+        let lossy = String::from_utf8_lossy(bytes);
+        let shown: String = lossy.chars().take(40).collect();
+        let more = if lossy.chars().nth(40).is_some() { "..." } else { "" };
+        format!("is not valid UTF-8 text ({shown:?}{more})")
+    })
 }
 
 /// A C array argument of `n` elements; `None` for NULL with `n > 0` (NULL is fine when empty).

@@ -2,12 +2,12 @@
 //! `fmi2SetDebugLogging`, `fmi2SetupExperiment`, initialisation, `fmi2DoStep`,
 //! `fmi2CancelStep`, `fmi2Terminate`, `fmi2Reset`, and the calls this FMU does not provide.
 
-use super::args::{null_arg, opt_str, slice, to_cstring};
+use super::args::{null_arg, slice, text, to_cstring};
 use super::handle::{self, with, Handle};
 use crate::instance::{Instance, LogSink, Status};
 use crate::model::Model;
 use fmi2_spec::c::{Fmi2Boolean, Fmi2CallbackFunctions, FMI2_COSIMULATION};
-use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 struct SendPtr(*mut c_void);
@@ -53,10 +53,10 @@ pub unsafe fn instantiate<M: Model>(
             log_direct(functions, name, Status::Error, &format!("fmi2Instantiate: {msg}"));
             std::ptr::null_mut::<c_void>()
         };
-        let name = match opt_str(instance_name) {
-            None => return fail("?", "instanceName is NULL or not UTF-8"),
-            Some("") => return fail("?", "instanceName is empty"),
-            Some(n) => n.to_string(),
+        let name = match text(instance_name) {
+            Err(why) => return fail("?", &format!("instanceName {why}")),
+            Ok("") => return fail("?", "instanceName is empty"),
+            Ok(n) => n.to_string(),
         };
         if functions.is_null() {
             return std::ptr::null_mut();
@@ -67,21 +67,16 @@ pub unsafe fn instantiate<M: Model>(
                 &format!("{} is a Co-Simulation FMU only (fmuType {fmu_type} requested)", M::MODEL_IDENTIFIER),
             );
         }
-        match opt_str(guid) {
-            Some(g) if g == M::GUID => {}
-            g => {
-                return fail(
-                    &name,
-                    &format!(
-                        "GUID {} does not match {} of {}",
-                        g.unwrap_or("NULL"),
-                        M::GUID,
-                        M::MODEL_IDENTIFIER
-                    ),
-                )
-            }
+        match text(guid) {
+            Ok(g) if g == M::GUID => {}
+            Ok(g) => return fail(&name, &format!("GUID {g} does not match {} of {}", M::GUID, M::MODEL_IDENTIFIER)),
+            Err(why) => return fail(&name, &format!("GUID {why} (the GUID of {} is {})", M::MODEL_IDENTIFIER, M::GUID)),
         }
-        let resources = opt_str(resource_location);
+        let resources = match text(resource_location) {
+            Ok(r) => Some(r),
+            Err(_) if resource_location.is_null() => None,
+            Err(why) => return fail(&name, &format!("fmuResourceLocation {why}")),
+        };
         let logger = (*functions).logger;
         let env = SendPtr((*functions).component_environment);
         let c_name = to_cstring(&name);
@@ -126,18 +121,9 @@ pub unsafe fn set_debug_logging<M: Model>(
         };
         let mut names = Vec::with_capacity(cats.len());
         for (k, &p) in cats.iter().enumerate() {
-            if p.is_null() {
-                return null_arg(h, "fmi2SetDebugLogging", "a category name");
-            }
-            match opt_str(p) {
-                Some(s) => names.push(s),
-                None => {
-                    let bytes = CStr::from_ptr(p).to_bytes();
-                    return h.instance.error(
-                        "fmi2SetDebugLogging",
-                        &format!("category {k} is not UTF-8 text ({})", String::from_utf8_lossy(bytes)),
-                    );
-                }
+            match text(p) {
+                Ok(s) => names.push(s),
+                Err(why) => return h.instance.error("fmi2SetDebugLogging", &format!("category {k} {why}")),
             }
         }
         h.instance.set_debug_logging(logging_on != 0, &names)

@@ -2,7 +2,7 @@
 //! instance as slices (Booleans converted through a small fixed buffer, strings kept alive
 //! in the handle until the next `fmi2GetString`).
 
-use super::args::{null_arg, opt_str, slice, slice_mut, to_cstring};
+use super::args::{null_arg, slice, slice_mut, text, to_cstring};
 use super::handle::with;
 use crate::instance::Status;
 use crate::model::Model;
@@ -133,10 +133,10 @@ pub unsafe fn set_string<M: Model>(c: *mut c_void, vr: *const u32, nvr: usize, v
     with::<M>(c, "fmi2SetString", |h| match (slice(vr, nvr), slice(value, nvr)) {
         (Some(vr), Some(v)) => {
             let mut strs = Vec::with_capacity(v.len());
-            for &p in v {
-                match opt_str(p) {
-                    Some(s) => strs.push(s),
-                    None => return null_arg(h, "fmi2SetString", "a string value"),
+            for (&p, &r) in v.iter().zip(vr) {
+                match text(p) {
+                    Ok(s) => strs.push(s),
+                    Err(why) => return h.instance.error("fmi2SetString", &format!("the value for value reference {r} {why}")),
                 }
             }
             h.instance.set_string(vr, &strs)
