@@ -2,8 +2,10 @@
 extracted directories (once per session, in a temporary directory), the standard cases'
 input and reference files, and FMU2Slave instances that are freed after each test.
 
-Tests are parametrised over `harness.FMUS` (`fmu_id`), and tests that take `real_input`
-over every Real input of each FMU, read from its modelDescription.
+Tests are parametrised over `harness.FMUS` (`fmu_id`), tests that take `real_input` over
+every Real input of each FMU, read from its modelDescription, and tests that take
+`invalid_parameter` or `refused_parameter` over the names in each case's `invalid` or
+`refused`.
 """
 
 from __future__ import annotations
@@ -37,6 +39,9 @@ def pytest_generate_tests(metafunc):
     elif "fmu_id" in metafunc.fixturenames and "invalid_parameter" in metafunc.fixturenames:
         pairs = [(c.id, n) for c in CASES.values() for n in c.invalid]
         metafunc.parametrize(("fmu_id", "invalid_parameter"), pairs, ids=[f"{i}-{n}" for i, n in pairs])
+    elif "fmu_id" in metafunc.fixturenames and "refused_parameter" in metafunc.fixturenames:
+        pairs = [(c.id, n) for c in CASES.values() for n in c.refused]
+        metafunc.parametrize(("fmu_id", "refused_parameter"), pairs, ids=[f"{i}-{n}" for i, n in pairs])
     elif "fmu_id" in metafunc.fixturenames:
         metafunc.parametrize("fmu_id", FMU_IDS)
 

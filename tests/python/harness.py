@@ -46,31 +46,38 @@ class FmuCase:
     probe: parameters a test sets to values other than their defaults (name -> value, or
     (value, display unit) as FMPy's start_values accept), chosen so that the standard case's
     outputs change; at least one fixed and, where the FMU has one, one tunable parameter.
-    invalid: parameter values that must make fmi2ExitInitializationMode fail (docs/design.md,
-    section "FMI 2.0 behaviour of the FMUs"), each tried alone; the error message must name the
-    parameter.
+    invalid: parameter values inside their declared range that a rule of the model refuses, so
+    fmi2ExitInitializationMode must fail (docs/design.md, section "FMI 2.0 behaviour of the
+    FMUs"), each tried alone; the error message must name the parameter.
+    refused: parameter values outside their declared range, or (a mode parameter) not one of
+    its items, that the fmi2Set* call itself must refuse, each tried alone; the error message
+    must name the parameter, the value and the allowed range or items.
     """
 
     id: str
     probe: dict[str, Any] = field(default_factory=dict)
     invalid: dict[str, Any] = field(default_factory=dict)
+    refused: dict[str, Any] = field(default_factory=dict)
 
 
 FMUS = [
     FmuCase(
         "fes_bike",
         probe={"body_mass": 85.0, "initial_crank_angle": (120.0, "deg")},
-        invalid={"body_mass": -70.0, "crank_length": 0.0, "gear_ratio": 0.0, "flywheel_radius": -0.2, "crank_x": 0.80},
+        invalid={"crank_x": 0.80},
+        refused={"body_mass": -70.0, "crank_length": 0.0, "gear_ratio": 0.0, "flywheel_radius": -0.2, "drive_mode": 2},
     ),
     FmuCase(
         "fes_muscle",
         probe={"frequency": 25.0, "pulse_width_max": 450.0},
-        invalid={"rf_f_max": 0.0, "t_fat": 0.0, "d_sat": 100.0},
+        invalid={"d_sat": 100.0},
+        refused={"rf_f_max": 0.0, "t_fat": 0.0, "model": 9},
     ),
     FmuCase(
         "fes_controller",
         probe={"cadence_reference": (45.0, "rpm"), "pulse_width_max": 400.0},
-        invalid={"sample_period": -0.005, "push_start": (400.0, "deg")},
+        invalid={"k6_output_min": 0.9},
+        refused={"sample_period": -0.005, "push_start": (400.0, "deg"), "cadence_reference": 1e308, "law": 9},
     ),
 ]
 FMU_IDS = [c.id for c in FMUS]

@@ -25,7 +25,7 @@ from fmpy.fmi2 import (
     fmi2Terminated,
 )
 
-from harness import DISCARD, ERROR, FMU_IDS, OK, STEP, Log, Slave, call, run_case, status_name
+from harness import DISCARD, ERROR, FMU_IDS, OK, STEP, Log, Slave, call, run_case, status_name, to_si
 
 # ----------------------------------------------------------------------------------------------
 # The state machine
@@ -228,8 +228,9 @@ def test_nonfinite_real_parameter(slave, variables):
 
 
 def test_invalid_parameter_fails_initialisation(slave, fmu_case, invalid_parameter):
-    """An invalid parameter makes fmi2ExitInitializationMode fail with a message naming it
-    (docs/design.md, section "FMI 2.0 behaviour of the FMUs")."""
+    """A parameter inside its declared range that a rule of the model refuses makes
+    fmi2ExitInitializationMode fail with a message naming it (docs/design.md, section "FMI 2.0
+    behaviour of the FMUs")."""
     s = slave
     value = fmu_case.invalid[invalid_parameter]
     s.set_value(invalid_parameter, value)
@@ -241,6 +242,32 @@ def test_invalid_parameter_fails_initialisation(slave, fmu_case, invalid_paramet
     assert errs and invalid_parameter in errs[-1].message, (
         f"the error message should name '{invalid_parameter}'; log:\n{s.log.tail()}"
     )
+    s.assert_usable_after_reset(seq)
+
+
+def test_refused_parameter_fails_the_set_call(slave, fmu_case, refused_parameter):
+    """A parameter outside its declared range, or a mode parameter set to a value that is not
+    one of its items, is refused by the fmi2Set* call itself: fmi2Error, the message naming the
+    parameter, the value and what is allowed, and the stored value unchanged."""
+    s = slave
+    v = s.vars[refused_parameter]
+    value = fmu_case.refused[refused_parameter]
+    if isinstance(value, tuple):  # (value, display unit)
+        value = to_si(s.md, v, *value)
+    setter, getter = {"Real": (s.fmu.setReal, s.fmu.getReal), "Integer": (s.fmu.setInteger, s.fmu.getInteger)}[v.type]
+    seq = f"fmi2Instantiate -> fmi2Set{v.type}({refused_parameter} = {value!r})"
+    s.expect(f"fmi2Set{v.type}({refused_parameter}, {value!r})", call(setter, [v.valueReference], [value]), ERROR, seq)
+    errs = s.log.errors()
+    assert errs, f"no error logged for {seq}"
+    msg = errs[-1].message
+    allowed = "allowed range [" if v.type == "Real" else "allowed "
+    assert msg.startswith(f"fmi2Set{v.type}: {refused_parameter} = ") and f"is invalid: {allowed}" in msg, (
+        f"the error message should name '{refused_parameter}', its value and what is allowed; log:\n{s.log.tail()}"
+    )
+    if v.type == "Integer":
+        assert f"{refused_parameter} = {value} is invalid" in msg, f"an Integer shows as an integer: {msg}"
+    stored = getter([v.valueReference])[0]
+    assert stored == type(stored)(v.start), f"{refused_parameter}: stored {stored} after the refused set, start {v.start}"
     s.assert_usable_after_reset(seq)
 
 
