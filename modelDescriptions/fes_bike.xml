@@ -36,6 +36,10 @@
           <Item name="friction" value="1" description="first-order lag, torque capacity, slip"/>
           <Item name="electromagnetic" value="2" description="coil lag, armature pull-in and drop-out, capacity following the current, slip; Miki Pulley 102 data sheet"/>
         </Variable>
+        <Variable name="drive_mode">
+          <Item name="free" value="0" description="the crank moves under the joint, load and clutch torques"/>
+          <Item name="driven" value="1" description="turned kinematically at drive_cadence by a motor, as for the reference knee trajectories of thesis 3.2"/>
+        </Variable>
         <Variable name="integrator_order">
           <Item name="rk4" value="4" description="classic 4th-order Runge-Kutta, 4 stages"/>
           <Item name="dp5" value="5" description="Dormand-Prince 5th order at a fixed step, 6 stages"/>
@@ -133,7 +137,7 @@
       <Real start="0.02" unit="s" min="0.0001" max="100"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="drive_mode" valueReference="22" causality="parameter" variability="fixed" description="0 free, 1 crank driven at drive_cadence (reference knee trajectories, thesis ch. 3.2)">
+    <ScalarVariable name="drive_mode" valueReference="22" causality="parameter" variability="fixed" description="Crank drive: 0 free (the crank moves under the joint, load and clutch torques), 1 driven (turned kinematically at drive_cadence by a motor, as for the reference knee trajectories of thesis 3.2)">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <!-- 24 -->

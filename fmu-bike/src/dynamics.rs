@@ -30,6 +30,17 @@ use crate::kinematics::{Geometry, LegKinematics, Pose};
 use crate::passive::PassiveParams;
 use serde::{Deserialize, Serialize};
 
+fmi2_export::modes! {
+    /// How the crank moves (FMU parameter `drive_mode`).
+    #[derive(Serialize, Deserialize)]
+    pub enum DriveMode {
+        /// the crank moves under the joint, load and clutch torques
+        Free = 0 => "free",
+        /// turned kinematically at drive_cadence by a motor, as for the reference knee trajectories of thesis 3.2
+        Driven = 1 => "driven",
+    }
+}
+
 /// Everything the plant needs, copied at initialisation. `Default` = the start values
 /// declared in [`crate::fmu`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,8 +52,8 @@ pub struct PlantParams {
     pub clutch: ClutchParams,
     /// Gravitational acceleration (m/s^2), 9.81; 0 for the inertia measurement (eq. 5.3).
     pub gravity: f64,
-    /// Crank driven at `drive_cadence` (kinematic), as the thesis's motor (ch. 3.2).
-    pub drive_mode: bool,
+    /// Crank free, or driven at `drive_cadence` (kinematic), as the thesis's motor (3.2).
+    pub drive_mode: DriveMode,
     /// rad/s, 35 rpm.
     pub drive_cadence: f64,
     pub initial_crank_angle: f64,
@@ -60,6 +71,12 @@ impl PlantParams {
     pub fn validate(&self) -> Result<(), String> {
         self.clutch.validate()?;
         self.geometry.validate()
+    }
+
+    /// Whether the crank is driven at `drive_cadence` (`drive_mode = driven`).
+    #[inline]
+    pub fn driven(&self) -> bool {
+        self.drive_mode == DriveMode::Driven
     }
 }
 
@@ -145,7 +162,7 @@ impl Plant {
         let kin = LegKinematics::new(&p.geometry);
         let mut x = [0.0; N];
         x[TH] = p.initial_crank_angle;
-        x[W] = if p.drive_mode { p.drive_cadence } else { p.initial_crank_speed };
+        x[W] = if p.driven() { p.drive_cadence } else { p.initial_crank_speed };
         x[WF] = if p.flywheel.enabled { p.initial_flywheel_speed } else { 0.0 };
         let i_f = if p.flywheel.enabled { p.flywheel.inertia() } else { 0.0 };
         let i_fr = if p.flywheel.enabled { p.flywheel.referred_inertia() } else { 0.0 };
@@ -201,25 +218,25 @@ impl Plant {
         match coupling {
             Coupling::Locked if fw_on => {
                 let itot = pose.inertia + self.i_fr;
-                let a = if p.drive_mode { 0.0 } else { (q - t_ff / rr) / itot };
+                let a = if p.driven() { 0.0 } else { (q - t_ff / rr) / itot };
                 acc = a;
                 accf = a / rr;
                 t_c = self.i_fr * a + t_ff / rr;
-                t_drive = if p.drive_mode { itot * a - (q - t_ff / rr) } else { 0.0 };
+                t_drive = if p.driven() { itot * a - (q - t_ff / rr) } else { 0.0 };
             }
             Coupling::Slipping(sigma) if fw_on => {
                 t_c = sigma as f64 * cap;
-                let a = if p.drive_mode { 0.0 } else { (q - t_c) / pose.inertia };
+                let a = if p.driven() { 0.0 } else { (q - t_c) / pose.inertia };
                 acc = a;
                 accf = (rr * t_c - t_ff) / self.i_f;
-                t_drive = if p.drive_mode { t_c - q } else { 0.0 };
+                t_drive = if p.driven() { t_c - q } else { 0.0 };
             }
             _ => {
                 t_c = 0.0;
-                let a = if p.drive_mode { 0.0 } else { q / pose.inertia };
+                let a = if p.driven() { 0.0 } else { q / pose.inertia };
                 acc = a;
                 accf = if fw_on { -t_ff / self.i_f } else { 0.0 };
-                t_drive = if p.drive_mode { -q } else { 0.0 };
+                t_drive = if p.driven() { -q } else { 0.0 };
             }
         }
         let slip = w - rr * wf;

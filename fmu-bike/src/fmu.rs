@@ -11,7 +11,7 @@
 //! name and no allocation while stepping.
 
 use crate::clutch::{ClutchModel, Coupling};
-use crate::dynamics::{Inputs, Plant, PlantParams, TH, THF, W, WF};
+use crate::dynamics::{DriveMode, Inputs, Plant, PlantParams, TH, THF, W, WF};
 use crate::integrator::Order;
 use crate::passive::PassiveModel;
 use fmi2_export::{Context, Model, Values, Variable};
@@ -66,8 +66,8 @@ fmi2_export::fmu_variables! {
         20 clutch_torque_capacity: Real = 10.0, unit = "N.m", min = 0.0, max = 10000.0 => clutch.clutch_torque_capacity;
         /// Friction clutch engagement time constant; electromagnetic: coil time constant when energised (pull-in after tau ln(1 / (1 - pull-in current)))
         21 clutch_time_constant: Real = 0.02, unit = "s", min = 1e-4, max = 100.0 => clutch.clutch_time_constant;
-        /// 0 free, 1 crank driven at drive_cadence (reference knee trajectories, thesis ch. 3.2)
-        22 drive_mode: Integer = 0, min = 0.0, max = 1.0 => drive_mode;
+        /// Crank drive
+        22 drive_mode: DriveMode = DriveMode::Free => drive_mode;
         /// Crank speed in drive mode
         23 drive_cadence: Real = 35.0 * RPM, unit = "rad/s", display = "rpm", min = -100.0, max = 100.0 => drive_cadence;
         /// Crank angle at the start time (right arm; 0 = pointing back toward the hip)

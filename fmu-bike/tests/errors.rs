@@ -78,6 +78,16 @@ fn invalid_parameters_are_refused_naming_the_parameter() {
 }
 
 #[test]
+fn drive_mode_is_named_by_its_items() {
+    let mut inst = Instance::<BikeFmu>::new("bike");
+    assert_eq!(inst.set_integer(&[vr::drive_mode], &[2]), Status::Error);
+    assert_eq!(last_error(&inst), "fmi2SetInteger: drive_mode = 2 is invalid: allowed 0 (free), 1 (driven)");
+    let v = VARIABLES.iter().find(|v| v.name == "drive_mode").unwrap();
+    assert_eq!(v.items.iter().map(|i| (i.name, i.value)).collect::<Vec<_>>(), [("free", 0), ("driven", 1)]);
+    assert_eq!((v.min, v.max), (0.0, 1.0));
+}
+
+#[test]
 fn unreachable_crank_fails_with_parameters_and_angles() {
     let mut inst = Instance::<BikeFmu>::new("bike");
     assert_eq!(init(&mut inst, &[P::R(vr::crank_x, 0.80)]), Status::Error);

@@ -47,7 +47,7 @@ impl Plant {
         let ic = self.kin.pose(self.x[TH]).inertia;
         let (w, wf) = (self.x[W], self.x[WF]);
         let slip = w - rr * wf;
-        let (w2, loss) = if self.p.drive_mode {
+        let (w2, loss) = if self.p.driven() {
             let loss = 0.5 * self.i_fr * slip * slip;
             // drive work = impulse * speed = change of flywheel KE + loss
             self.x[W_DRV] += w * self.i_fr * slip;
