@@ -158,7 +158,7 @@ def test_a_small_cem_run_trains_resumes_and_exports(tmp_path):
     r = fescycle.run(out / "s.toml", stop_time=1.0)
     assert r.data["controller.right_pulse_width"].max() > 0
     text = (out / "s.toml").read_text()
-    assert "law = 3" in text and "pattern_gain_12" in text
+    assert 'law = "pattern"' in text and "pattern_gain_12" in text
     assert json.loads((out / "policy.json").read_text())["config"]["generations"] == 2
 
 

@@ -68,7 +68,7 @@ fn unit_conversion_through_the_model_description() {
 #[test]
 fn bad_value_type() {
     let d = tmp();
-    let text = example_text().replace("reference_mode = 2 ", "reference_mode = 2.5 ");
+    let text = example_text().replace("reference_mode = \"cadence\" ", "reference_mode = 2.5 ");
     let e = build_error(d.path(), &text);
     assert!(e.contains("key `parameters.controller.reference_mode`: bad value for controller.reference_mode: the variable is an Integer; 2.5 is not an integer"), "{e}");
     let text = example_text().replace("flywheel_enabled = true", "flywheel_enabled = 1");
