@@ -19,6 +19,7 @@
 
 mod env;
 
+use fescycle::TomlFile;
 use fescycle::paths;
 use fescycle::progress::Progress;
 use fescycle::run::{run_system, RunOptions};

@@ -6,6 +6,7 @@
 // The core's test helpers (one copy for the three crates).
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
+use fescycle::TomlFile;
 use common::*;
 use fescycle::system::{BuildOptions, System};
 use fescycle::run::{run_system, RunOptions};

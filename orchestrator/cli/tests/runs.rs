@@ -5,6 +5,7 @@
 // The core's test helpers (one copy for the three crates).
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
+use fescycle::TomlFile;
 use common::*;
 use fescycle::system::{RunControl, System};
 use fescycle::run::{run, RunOptions};

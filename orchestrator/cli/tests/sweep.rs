@@ -6,6 +6,7 @@
 // The core's test helpers (one copy for the three crates).
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
+use fescycle::TomlFile;
 use fescycle::system::BuildOptions;
 use fescycle_experiments::experiment::{self, Experiment, Kind};
 use std::path::Path;

@@ -50,3 +50,4 @@ pub use error::{Error, Location, Result};
 pub use fmi2_export::Num;
 pub use fmi2_import;
 pub use system::{BuildOptions, ResolvedValue, RunControl, RunStats, System};
+pub use toml_file::TomlFile;

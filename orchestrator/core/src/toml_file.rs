@@ -1,7 +1,8 @@
 //! TOML files people write (scenario, experiment and parameter files): where each value was
 //! written ([`Source`]: a byte span as the file's line, the table header in force and the key,
 //! including for serde's own errors), tables that keep their order ([`Ordered`]), and the keys a
-//! file's shape accepts ([`keys`]), for checking documentation against the parser.
+//! file's shape accepts ([`keys`]), for checking documentation against the parser; [`TomlFile`]
+//! is how a scenario or an experiment file is read.
 
 use crate::error::{Error, Location, Result};
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
@@ -10,6 +11,9 @@ use std::cell::RefCell;
 use std::marker::PhantomData;
 use std::path::Path;
 use toml::Spanned;
+
+/// `[parameters.<instance>]` in a scenario or experiment file: variable name -> value, in order.
+pub type ParameterTable = Ordered<Spanned<String>, Spanned<toml::Value>>;
 
 /// A table whose entries keep their order in the file.
 pub struct Ordered<K, V>(pub Vec<(K, V)>);
@@ -34,20 +38,31 @@ impl<'de, K: Deserialize<'de>, V: Deserialize<'de>> Deserialize<'de> for Ordered
     }
 }
 
-/// Read the file `path` and parse its text with `parse` (which names `path` in messages);
-/// `what` names the file's kind in an I/O error ("read the scenario file").
-pub fn read<T>(path: &Path, what: &'static str, parse: impl FnOnce(&str, &Path) -> Result<T>) -> Result<T> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, what, e))?;
-    parse(&text, path)
-}
+/// A file people write in TOML (a scenario, an experiment): its raw shape, read by serde
+/// with spans, and the checked value `build` makes of it, naming where each bad value was
+/// written through the [`Source`]. `from_file` and `from_str` are the two ways in.
+pub trait TomlFile: Sized {
+    /// The file's shape as serde reads it (keys checked, values spanned).
+    type Raw: de::DeserializeOwned;
+    /// The file's kind in an I/O error: "read the scenario file".
+    const READ: &'static str;
 
-/// `text`, the contents of the file `path`, parsed into its raw shape `R` (a TOML error
-/// names the line and the key), then turned into a `T` by `build`, which checks the values
-/// and names where they were written through the [`Source`].
-pub fn parse<R: de::DeserializeOwned, T>(text: &str, path: &Path, build: impl FnOnce(&Source, R) -> Result<T>) -> Result<T> {
-    let src = Source::new(path, text);
-    let raw = src.parse()?;
-    build(&src, raw)
+    /// The checked value of a file's raw shape.
+    fn build(src: &Source, raw: Self::Raw) -> Result<Self>;
+
+    /// Read and check the file `path`.
+    fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, Self::READ, e))?;
+        Self::from_str(&text, path)
+    }
+
+    /// Parse and check `text`, the contents of the file `path` (which names it in messages
+    /// and anchors relative file names): a TOML error names the line and the key.
+    fn from_str(text: &str, path: &Path) -> Result<Self> {
+        let src = Source::new(path, text);
+        let raw = src.parse()?;
+        Self::build(&src, raw)
+    }
 }
 
 /// The text of a TOML file, for turning byte spans into lines and keys.

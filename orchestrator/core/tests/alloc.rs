@@ -5,6 +5,7 @@
 
 #![allow(clippy::result_large_err)]
 mod common;
+use fescycle::TomlFile;
 use common::*;
 use fescycle::metrics::{Metrics, Roles};
 use fescycle::observe::{Column, Observer};

@@ -9,6 +9,7 @@
 
 mod common;
 
+use fescycle::TomlFile;
 use common::{scenario_in, test_fmu_dir, Memory};
 use fescycle::run::{run, RunOptions};
 use fescycle::scenario::Scenario;

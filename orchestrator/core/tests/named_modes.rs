@@ -6,6 +6,7 @@
 
 #[allow(dead_code)]
 mod common;
+use fescycle::TomlFile;
 use common::*;
 use fescycle::scenario::Scenario;
 use fescycle::system::{RunControl, System};

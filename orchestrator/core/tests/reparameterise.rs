@@ -5,6 +5,7 @@
 
 #[allow(dead_code)]
 mod common;
+use fescycle::TomlFile;
 use common::*;
 use fescycle::scenario::Scenario;
 use fescycle::values::{Override, ParamValue, VarRef};

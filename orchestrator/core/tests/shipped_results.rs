@@ -6,6 +6,7 @@
 
 mod common;
 
+use fescycle::TomlFile;
 use fescycle::run::{run, RunOptions};
 use fescycle::scenario::Scenario;
 use fescycle::system::BuildOptions;

@@ -5,6 +5,7 @@
 
 mod common;
 
+use fescycle::TomlFile;
 use common::{fmu_dir, test_fmu_dir, Memory};
 use fescycle::scenario::Scenario;
 use fescycle::system::{BuildOptions, RunControl, System};

@@ -25,6 +25,7 @@
 //! command line adds what takes other processes (FMPy in Python, the peak memory of a child
 //! `fescycle run`) and prints the table (crate `fescycle-cli`, module `bench`).
 
+use fescycle::TomlFile;
 use fescycle::observe::{Column, LastSample, Observer};
 use fescycle::paths;
 use fescycle::run::{run_system, RunOptions};

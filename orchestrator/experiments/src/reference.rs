@@ -18,6 +18,7 @@
 //! fresh recording). Any `fes_bike` parameter (body, seat geometry) can be set, so a
 //! researcher records the references of their own set-up.
 
+use fescycle::TomlFile;
 use fescycle::observe::{Column, Observer};
 use fescycle::scenario::Scenario;
 use fescycle::system::{BuildOptions, RunControl, System};

@@ -27,6 +27,7 @@
 //! README differs (`fescycle-cli`'s `tests/results.rs`). Experiment rows take minutes; their
 //! wall time is shown.
 
+use fescycle::TomlFile;
 use crate::experiment::{find_experiment, Experiment, Kind};
 use crate::optimize::{optimize, OptimizeOptions};
 use crate::sweep::{run_sweep, SweepOptions};

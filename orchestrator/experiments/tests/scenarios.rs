@@ -6,6 +6,7 @@
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
 
+use fescycle::TomlFile;
 use common::{fmu_dir, run_memory};
 use fescycle::system::{BuildOptions, System};
 use fescycle::paths;

@@ -1,5 +1,6 @@
 //! What `fescycle sweep` and `fescycle optimize` share: the experiment argument and options.
 
+use fescycle::TomlFile;
 use fescycle::paths;
 use fescycle::system::BuildOptions;
 use fescycle::Result;

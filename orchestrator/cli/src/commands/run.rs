@@ -1,5 +1,6 @@
 //! `fescycle run`, `validate`, `list` and `plot`: one scenario.
 
+use fescycle::TomlFile;
 use crate::figures::{draw_run, FigureOptions};
 use fescycle::paths;
 use fescycle::run::{default_out_dir, run_system, RunOptions};

@@ -316,6 +316,7 @@ impl Observer for Metrics {
 mod tests {
     use super::synthetic::{self, num};
     use super::*;
+    use crate::TomlFile;
 
     #[test]
     fn required_and_add_to_record() {

@@ -5,7 +5,7 @@
 
 use super::types::*;
 use crate::error::{Error, Location, Result};
-use crate::toml_file::{Ordered, Source};
+use crate::toml_file::{Ordered, ParameterTable, Source, TomlFile};
 use crate::values::{self, whole_multiple, Override, ParamValue, VarRef};
 use crate::Num;
 use serde::Deserialize;
@@ -15,11 +15,9 @@ use toml::Spanned;
 type S<T> = Spanned<T>;
 
 /// `[parameters.<instance>]` and a parameter file: variable name -> value.
-type ParameterTable = Ordered<S<String>, S<toml::Value>>;
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Raw {
+pub struct Raw {
     name: Option<S<String>>,
     description: Option<S<String>>,
     simulation: S<RawSimulation>,
@@ -84,39 +82,33 @@ pub fn keys() -> Vec<String> {
     crate::toml_file::keys::<Raw>()
 }
 
-impl Scenario {
-    /// Read and check a scenario file.
-    pub fn from_file(path: &Path) -> Result<Scenario> {
-        crate::toml_file::read(path, "read the scenario file", Scenario::from_str)
-    }
+impl TomlFile for Scenario {
+    type Raw = Raw;
+    const READ: &'static str = "read the scenario file";
 
-    /// Parse scenario text; `path` names it in messages and anchors relative file names.
-    pub fn from_str(text: &str, path: &Path) -> Result<Scenario> {
-        crate::toml_file::parse(text, path, scenario)
+    /// The scenario a file's sections describe, section by section.
+    fn build(src: &Source, raw: Raw) -> Result<Scenario> {
+        let mut s = simulation(src, name(src, &raw)?, &raw.simulation)?;
+        s.description = raw.description.as_ref().map(|d| d.get_ref().clone()).unwrap_or_default();
+        s.instances = instances(src, &raw.instances)?;
+        s.order = order(src, &s, raw.simulation.get_ref().order.as_ref())?;
+        s.parameters = parameters(src, &s, raw.parameters.as_ref())?;
+        if let Some(files) = &raw.parameter_files {
+            let written = std::mem::take(&mut s.parameters);
+            s.parameters = parameter_files(src, &s, files, written)?;
+        }
+        s.connections = connections(src, &s, &raw.connections)?;
+        s.inputs = inputs(src, &s, &raw.inputs)?;
+        if let Some(r) = &raw.record {
+            s.record = record(src, &s, r.get_ref())?;
+        }
+        if let Some(m) = &raw.metrics {
+            s.metrics = metrics(src, &s, m.get_ref())?;
+        }
+        Ok(s)
     }
 }
 
-/// The scenario a file's sections describe, section by section.
-fn scenario(src: &Source, raw: Raw) -> Result<Scenario> {
-    let mut s = simulation(src, name(src, &raw)?, &raw.simulation)?;
-    s.description = raw.description.as_ref().map(|d| d.get_ref().clone()).unwrap_or_default();
-    s.instances = instances(src, &raw.instances)?;
-    s.order = order(src, &s, raw.simulation.get_ref().order.as_ref())?;
-    s.parameters = parameters(src, &s, raw.parameters.as_ref())?;
-    if let Some(files) = &raw.parameter_files {
-        let written = std::mem::take(&mut s.parameters);
-        s.parameters = parameter_files(src, &s, files, written)?;
-    }
-    s.connections = connections(src, &s, &raw.connections)?;
-    s.inputs = inputs(src, &s, &raw.inputs)?;
-    if let Some(r) = &raw.record {
-        s.record = record(src, &s, r.get_ref())?;
-    }
-    if let Some(m) = &raw.metrics {
-        s.metrics = metrics(src, &s, m.get_ref())?;
-    }
-    Ok(s)
-}
 
 /// `name`: not empty; default the file name.
 fn name(src: &Source, raw: &Raw) -> Result<String> {

@@ -47,6 +47,7 @@ pub mod xml;
 pub use export::{export, Exported};
 pub use read::{is_ssp, read};
 
+use crate::TomlFile;
 use crate::error::Result;
 use crate::scenario::Scenario;
 use std::path::Path;

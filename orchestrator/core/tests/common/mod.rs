@@ -1,6 +1,7 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code, clippy::result_large_err)]
 
+use fescycle::TomlFile;
 use fescycle::observe::{Column, Observer};
 use fescycle::system::{BuildOptions, RunControl, System};
 use fescycle::scenario::Scenario;

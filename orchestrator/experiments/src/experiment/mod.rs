@@ -10,7 +10,7 @@
 //! metrics_from_time = 2.0
 //!
 //! [parameters.controller]       # fixed overrides, as in a scenario file
-//! clutch_logic = 1
+//! clutch_logic = "boolean_crank"   # a mode by item name (or its value, 1)
 //!
 //! [sweep]
 //! combine = "grid"              # "grid" (default: every combination) or "zip" (i-th together)

@@ -6,7 +6,7 @@
 use super::optimize_table::{self, RawOptimize};
 use super::types::*;
 use fescycle::scenario::Scenario;
-use fescycle::toml_file::{Ordered, Source};
+use fescycle::toml_file::{Ordered, ParameterTable, Source, TomlFile};
 use fescycle::values::{quantity, Override, ParamValue, VarRef};
 use fescycle::{Error, Num, Result};
 use serde::Deserialize;
@@ -15,12 +15,9 @@ use toml::Spanned;
 
 pub(super) type S<T> = Spanned<T>;
 
-/// `[parameters.<instance>]`: variable name -> value.
-type ParameterTable = Ordered<S<String>, S<toml::Value>>;
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Raw {
+pub struct Raw {
     name: Option<S<String>>,
     description: Option<S<String>>,
     base: S<String>,
@@ -52,36 +49,31 @@ struct RawRange {
     group: Option<S<String>>,
 }
 
-impl Experiment {
-    /// Read and check an experiment file (syntax, keys, ranges, objective names). Model
-    /// variables and units are checked by [`Experiment::validate`].
-    pub fn from_file(path: &Path) -> Result<Experiment> {
-        fescycle::toml_file::read(path, "read the experiment file", Experiment::from_str)
-    }
+/// An experiment file: syntax, keys, ranges and objective names are checked on reading; model
+/// variables and units by [`Experiment::validate`].
+impl TomlFile for Experiment {
+    type Raw = Raw;
+    const READ: &'static str = "read the experiment file";
 
-    /// Parse experiment text; `path` names it in messages and anchors a relative `base`.
-    pub fn from_str(text: &str, path: &Path) -> Result<Experiment> {
-        fescycle::toml_file::parse(text, path, experiment)
+    /// The experiment a file describes: its base scenario with the fixed parameters applied, and
+    /// what it does.
+    fn build(src: &Source, raw: Raw) -> Result<Experiment> {
+        let path = src.file;
+        let name = raw
+            .name
+            .as_ref()
+            .map(|n| n.get_ref().trim().to_string())
+            .filter(|n| !n.is_empty())
+            .unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+        let description = raw.description.as_ref().map(|d| d.get_ref().clone()).unwrap_or_default();
+        let mut base = base(src, &raw)?;
+        let fixed = fixed_parameters(src, &base, raw.parameters.as_ref())?;
+        base.apply(&fixed);
+        let kind = kind(src, &raw, &base)?;
+        Ok(Experiment { path: path.to_path_buf(), name, description, base, kind })
     }
 }
 
-/// The experiment a file describes: its base scenario with the fixed parameters applied, and
-/// what it does.
-fn experiment(src: &Source, raw: Raw) -> Result<Experiment> {
-    let path = src.file;
-    let name = raw
-        .name
-        .as_ref()
-        .map(|n| n.get_ref().trim().to_string())
-        .filter(|n| !n.is_empty())
-        .unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
-    let description = raw.description.as_ref().map(|d| d.get_ref().clone()).unwrap_or_default();
-    let mut base = base(src, &raw)?;
-    let fixed = fixed_parameters(src, &base, raw.parameters.as_ref())?;
-    base.apply(&fixed);
-    let kind = kind(src, &raw, &base)?;
-    Ok(Experiment { path: path.to_path_buf(), name, description, base, kind })
-}
 
 /// `base` (relative to this file, else a shipped scenario or a path) with `step`, `stop_time`
 /// and `metrics_from_time` applied.

@@ -1,3 +1,4 @@
+use crate::TomlFile;
 use super::*;
 
 fn parse(text: &str) -> Result<Scenario> {

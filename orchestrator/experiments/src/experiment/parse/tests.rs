@@ -1,3 +1,4 @@
+use fescycle::TomlFile;
 use super::*;
 use fes_optim::Algorithm as OptAlgorithm;
 
