@@ -249,12 +249,27 @@ impl Scenario {
     }
 
     /// Change the communication step in code (keeps the stop time and the recording interval
-    /// in seconds): it must divide the run ([`steps_for`]; the error's key is `step`).
+    /// in seconds): it must divide the run ([`steps_for`]; the error's key is `step`) and a
+    /// recording interval longer than itself (key `record.interval`); a step at least as long
+    /// as the interval records every step. Nothing changes on an error.
     pub fn set_step(&mut self, step: f64) -> std::result::Result<(), StepsError> {
-        self.steps = steps_for(self.start_time, self.stop_time, step).map_err(|e| StepsError { key: "step", ..e })?;
+        let steps = steps_for(self.start_time, self.stop_time, step).map_err(|e| StepsError { key: "step", ..e })?;
         let every_s = self.record.every as f64 * self.step;
-        self.step = step;
-        self.record.every = ((every_s / step).round() as u64).max(1);
+        // A step at least as long as the interval records every step; a shorter one must
+        // divide the interval (it is not rounded to another interval).
+        let every = if every_s <= step * (1.0 + 1e-6) {
+            1
+        } else {
+            values::whole_multiple(every_s, step).ok_or_else(|| StepsError {
+                key: "record.interval",
+                message: format!(
+                    "the recording interval {} s is not a whole number of steps of {} s: set [record] interval too",
+                    fmi2_export::Num(every_s),
+                    fmi2_export::Num(step)
+                ),
+            })?
+        };
+        (self.steps, self.step, self.record.every) = (steps, step, every);
         Ok(())
     }
 }

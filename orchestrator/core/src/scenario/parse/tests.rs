@@ -129,6 +129,15 @@ fn set_step_keeps_record_interval() {
     assert_eq!(s.steps, 2000);
     assert_eq!(s.record.every, 20);
     assert_eq!(s.set_step(0.3).unwrap_err().key, "step");
+    // Recording every 0.01 s: a step of 0.004 s divides the 1 s run but not the interval.
+    s.set_step(0.0005).unwrap();
+    s.record.every = 20;
+    let e = s.set_step(0.004).unwrap_err();
+    assert_eq!(e.key, "record.interval", "{e}");
+    assert!(e.message.contains("the recording interval 0.01 s is not a whole number of steps of 0.004 s"), "{e}");
+    assert_eq!((s.step, s.steps, s.record.every), (0.0005, 2000, 20), "unchanged after an error");
+    s.set_step(0.02).unwrap();
+    assert_eq!((s.steps, s.record.every), (50, 1), "a step longer than the interval records every step");
 }
 
 #[test]
