@@ -9,6 +9,7 @@
 use crate::api::{c_text, Fmi2Api};
 use crate::error::{Error, Result};
 use crate::model_info::ModelInfo;
+use crate::unpack::{self, Limits};
 use libloading::Library;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -63,24 +64,18 @@ impl Fmu {
     /// Open a `.fmu`: unzip it into a fresh temporary directory, read its modelDescription,
     /// load `binaries/<platform>/<modelIdentifier>.<so>` and resolve the fmi2 functions.
     pub fn open(path: &Path) -> Result<Arc<Fmu>> {
-        let file = std::fs::File::open(path).map_err(|e| Error::io(path, "open the FMU", e))?;
-        let mut archive = zip::ZipArchive::new(std::io::BufReader::new(file))
-            .map_err(|e| Error::BadZip { path: path.to_path_buf(), reason: e.to_string() })?;
+        let unpack_err = |reason: String| Error::Unpack { path: path.to_path_buf(), reason };
+        let limits = Limits::from_env().map_err(unpack_err)?;
+        let mut archive = open_zip(path)?;
         let names: Vec<String> = archive.file_names().map(str::to_string).collect();
-        let dir = tempfile::Builder::new()
-            .prefix("fescycle-fmu-")
-            .tempdir()
-            .map_err(|e| Error::io(std::env::temp_dir(), "create a temporary directory", e))?;
-        archive
-            .extract(dir.path())
-            .map_err(|e| Error::BadZip { path: path.to_path_buf(), reason: format!("cannot extract it: {e}") })?;
-
-        let xml_path = dir.path().join("modelDescription.xml");
-        let info = model_info_of(path, std::fs::read(&xml_path).ok())?;
+        let xml = read_model_description(path, &mut archive, &limits)?;
+        let dir = unpack::unpack(&mut archive, "fmu", &limits).map_err(unpack_err)?;
+        let info = model_info_of(path, xml)?;
 
         let rel = format!("binaries/{PLATFORM}/{}.{LIB_SUFFIX}", info.model_identifier);
-        let lib_path = dir.path().join(&rel);
-        if !lib_path.is_file() {
+        // Resolved inside the unpacked folder (which holds no symbolic links: defence in depth).
+        let lib_path = unpack::inside(dir.path(), Path::new(&rel)).map_err(unpack_err)?.filter(|p| p.is_file());
+        let Some(lib_path) = lib_path else {
             let bins: Vec<&str> =
                 names.iter().map(String::as_str).filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).collect();
             return Err(Error::MissingBinary {
@@ -88,7 +83,7 @@ impl Fmu {
                 expected: rel,
                 available: if bins.is_empty() { "no binaries at all".into() } else { bins.join(", ") },
             });
-        }
+        };
         check_elf(&lib_path).map_err(|reason| Error::LoadLibrary {
             fmu: path.to_path_buf(),
             library: rel.clone(),
@@ -161,19 +156,21 @@ fn check_elf(path: &Path) -> std::result::Result<(), String> {
 /// The model description of an FMU without extracting it or loading its library: for tools
 /// that only need its variables (e.g. checking an SSP file's connectors).
 pub fn read_model_info(path: &Path) -> Result<ModelInfo> {
+    let limits = Limits::from_env().map_err(|reason| Error::Unpack { path: path.to_path_buf(), reason })?;
+    let xml = read_model_description(path, &mut open_zip(path)?, &limits)?;
+    model_info_of(path, xml)
+}
+
+fn open_zip(path: &Path) -> Result<zip::ZipArchive<std::io::BufReader<std::fs::File>>> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, "open the FMU", e))?;
-    let mut archive = zip::ZipArchive::new(std::io::BufReader::new(file))
-        .map_err(|e| Error::BadZip { path: path.to_path_buf(), reason: e.to_string() })?;
-    let bytes = match archive.by_name("modelDescription.xml") {
-        Ok(mut f) => {
-            let mut b = Vec::new();
-            std::io::Read::read_to_end(&mut f, &mut b)
-                .map_err(|e| Error::BadZip { path: path.to_path_buf(), reason: format!("cannot read modelDescription.xml: {e}") })?;
-            Some(b)
-        }
-        Err(_) => None,
-    };
-    model_info_of(path, bytes)
+    zip::ZipArchive::new(std::io::BufReader::new(file)).map_err(|e| Error::BadZip { path: path.to_path_buf(), reason: e.to_string() })
+}
+
+/// `modelDescription.xml` straight from the archive (None: absent): a regular file of at
+/// most [`Limits::max_xml`] bytes.
+fn read_model_description<R: std::io::Read + std::io::Seek>(path: &Path, zip: &mut zip::ZipArchive<R>, limits: &Limits) -> Result<Option<Vec<u8>>> {
+    unpack::read_entry(zip, "modelDescription.xml", limits.max_xml, unpack::MAX_XML_ENV)
+        .map_err(|reason| Error::ModelDescription { fmu: path.to_path_buf(), reason })
 }
 
 /// The modelDescription's bytes (None: absent) as a [`ModelInfo`], FMI 2.0 only.

@@ -52,6 +52,11 @@ pub enum Error {
     #[error("{}: not a readable FMU: the file is not a valid zip archive ({reason})", path.display())]
     BadZip { path: PathBuf, reason: String },
 
+    /// The archive holds what an FMU may not (a symbolic link, a device, an entry outside its
+    /// folder) or more than the unpacking limits allow ([`crate::unpack::Limits`]).
+    #[error("{}: cannot unpack it: {reason}", path.display())]
+    Unpack { path: PathBuf, reason: String },
+
     /// The archive has no shared library for this platform.
     #[error("{}: no binary for this platform: the archive has no `{expected}` (it holds: {available})", fmu.display())]
     MissingBinary { fmu: PathBuf, expected: String, available: String },

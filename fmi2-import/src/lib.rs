@@ -29,6 +29,9 @@
 //!   double) can implement too;
 //! - [`ModelInfo`] ([`model_info`]): the variables, their units and display units, name
 //!   lookup with "did you mean" hints, unit conversion;
+//! - [`unpack`]: archives unpacked confined (regular files and folders only, nothing outside)
+//!   and bounded ([`unpack::Limits`]), into folders of [`temp`] that name their owner
+//!   process, so a later run removes those a crashed one left;
 //! - [`Error`]: every failure, naming the file, instance, function and the FMU's log lines.
 //!
 //! Shared with the project's exporter (`fmi2-export`) is only what both read from the
@@ -42,6 +45,8 @@ pub mod instance;
 pub mod log;
 pub mod model_info;
 pub mod slave;
+pub mod temp;
+pub mod unpack;
 
 pub use api::Fmi2Api;
 pub use archive::{file_uri, read_model_info, Fmu, PLATFORM};

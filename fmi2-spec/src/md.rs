@@ -353,6 +353,58 @@ pub fn fmi_version(xml: &str) -> Option<String> {
 
 /// Parse a modelDescription.xml.
 pub fn parse(xml: &str) -> Result<ModelDescription, String> {
-    quick_xml::de::from_str(xml).map_err(|e| format!("not a readable FMI 2.0 modelDescription: {e}"))
+    quick_xml::de::from_str(xml).map_err(|e| format!("not a readable FMI 2.0 modelDescription: {}", redacted(&e.to_string())))
 }
 
+/// A parser's message without the file's text in it: serde and quick-xml quote what they
+/// could not read (`invalid type: string "..."`); a quoted span longer than 40 characters, or
+/// holding a line break or another control character, becomes `<text of N characters>`, and
+/// the whole message is cut to 300 characters.
+pub fn redacted(msg: &str) -> String {
+    let hide = |t: &str| {
+        let n = t.chars().count();
+        if n > 40 || t.chars().any(char::is_control) {
+            format!("<text of {n} characters>")
+        } else {
+            t.to_string()
+        }
+    };
+    let mut out = String::new();
+    let mut rest = msg;
+    while let Some(open) = rest.find(['"', '`']) {
+        let q = rest.as_bytes()[open] as char;
+        out.push_str(&rest[..=open]);
+        let after = &rest[open + 1..];
+        match after.find(q) {
+            Some(close) => {
+                out.push_str(&hide(&after[..close]));
+                out.push(q);
+                rest = &after[close + 1..];
+            }
+            // An unclosed quote: what follows it is the file's text.
+            None => {
+                out.push_str(&hide(after));
+                rest = "";
+            }
+        }
+    }
+    out.push_str(rest);
+    if out.chars().count() > 300 {
+        out = out.chars().take(300).collect::<String>() + "...";
+    }
+    out
+}
+
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn messages_do_not_quote_the_file() {
+        let text = "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon:/usr/sbin:/usr/sbin/nologin\n";
+        let msg = super::parse(text).unwrap_err();
+        assert!(!msg.contains("root:x") && !msg.contains("daemon"), "{msg}");
+        assert_eq!(super::redacted("invalid type: string \"abc\", expected f64"), "invalid type: string \"abc\", expected f64");
+        assert_eq!(super::redacted("unknown variant `a\nb`"), "unknown variant `<text of 3 characters>`");
+        assert_eq!(super::redacted("x \"0123456789012345678901234567890123456789 and more"), "x \"<text of 49 characters>");
+    }
+}
