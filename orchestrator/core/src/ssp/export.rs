@@ -67,8 +67,16 @@ fn parameter(v: &VarInfo, value: &ResolvedValue) -> Parameter {
 
 /// Build `scenario` against the FMUs in `fmu_dir` (every name, type and unit checked) and
 /// write it as the SSP archive `out`: `SystemStructure.ssd`, the FMUs and the input tables
-/// under `resources/`.
+/// under `resources/`. An existing `out` is refused ([`export_to`] replaces one).
 pub fn export(scenario: &Scenario, fmu_dir: &Path, out: &Path) -> Result<Exported> {
+    export_to(scenario, fmu_dir, out, false)
+}
+
+/// [`export`], replacing an existing regular file `out` when `replace` is set. Never written
+/// through a symbolic link or into anything but a regular file; the archive is written
+/// beside `out` and renamed into place, so a failed export leaves no partial file.
+pub fn export_to(scenario: &Scenario, fmu_dir: &Path, out: &Path, replace: bool) -> Result<Exported> {
+    check_destination(out, replace)?;
     let system = System::build(scenario, &BuildOptions { fmu_dir: fmu_dir.to_path_buf(), monolithic: false, metrics: false })?;
     let s = system.scenario();
     let infos: Vec<&ModelInfo> = system.instances().map(|(_, i)| i).collect();
@@ -292,7 +300,7 @@ pub fn export(scenario: &Scenario, fmu_dir: &Path, out: &Path) -> Result<Exporte
         }),
     };
     let text = to_xml(&ssd)?;
-    write_archive(out, &text, resources.iter().chain(&table_files))?;
+    write_archive(out, replace, &text, resources.iter().chain(&table_files))?;
     Ok(Exported {
         path: out.to_path_buf(),
         components: s.instances.len(),
@@ -313,12 +321,31 @@ pub(super) fn to_xml<T: Serialize>(value: &T) -> Result<String> {
     Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
 }
 
-fn write_archive<'a>(out: &Path, ssd: &str, files: impl Iterator<Item = &'a (String, PathBuf)>) -> Result<()> {
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "create the output directory", e))?;
+/// `out` may be written: absent, or (with `replace`) a regular file; never a symbolic link.
+fn check_destination(out: &Path, replace: bool) -> Result<()> {
+    let refuse = |message: String| Error::Tool { what: "export-ssp", message: format!("{}: {message}", out.display()) };
+    match std::fs::symlink_metadata(out) {
+        Err(_) => Ok(()),
+        Ok(m) if m.file_type().is_symlink() => {
+            Err(refuse("is a symbolic link; export-ssp does not write through one (remove it, or choose another path)".into()))
+        }
+        Ok(m) if !m.is_file() => Err(refuse("exists and is not a regular file (a folder, a device, ...); choose another path".into())),
+        Ok(_) if !replace => Err(refuse("already exists; pass --force to replace it".into())),
+        Ok(_) => Ok(()),
     }
-    let file = std::fs::File::create(out).map_err(|e| Error::io(out, "create the SSP archive", e))?;
-    let mut zip = zip::ZipWriter::new(file);
+}
+
+fn write_archive<'a>(out: &Path, replace: bool, ssd: &str, files: impl Iterator<Item = &'a (String, PathBuf)>) -> Result<()> {
+    let dir = match out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "create the output directory", e))?;
+            dir
+        }
+        None => Path::new("."),
+    };
+    // Built in memory (the FMUs are a few MB), so a write error is never a ZipWriter's
+    // message on drop, then written beside `out` and renamed into place.
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let opts = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
@@ -330,6 +357,22 @@ fn write_archive<'a>(out: &Path, ssd: &str, files: impl Iterator<Item = &'a (Str
         zip.start_file(name.as_str(), opts).map_err(zerr)?;
         zip.write_all(&bytes).map_err(|e| Error::io(out, "write the SSP archive", e))?;
     }
-    zip.finish().map_err(zerr)?;
+    let bytes = zip.finish().map_err(zerr)?.into_inner();
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".fescycle-export-")
+        .suffix(".ssp")
+        .tempfile_in(dir)
+        .map_err(|e| Error::io(out, "create a temporary file beside it (the archive is written there, then renamed)", e))?;
+    tmp.write_all(&bytes).and_then(|_| tmp.as_file().sync_all()).map_err(|e| Error::io(tmp.path().to_path_buf(), "write the SSP archive", e))?;
+    #[cfg(unix)]
+    {
+        // A temporary file is private (0600); the archive is as readable as a created file.
+        use std::os::unix::fs::PermissionsExt;
+        let _ = std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644));
+    }
+    // Checked again just before: `out` may have changed meanwhile (rename never follows a link).
+    let replace = replace && std::fs::symlink_metadata(out).is_ok_and(|m| m.is_file());
+    let persisted = if replace { tmp.persist(out) } else { tmp.persist_noclobber(out) };
+    persisted.map_err(|e| Error::io(out, "write the SSP archive", e.error))?;
     Ok(())
 }

@@ -39,12 +39,19 @@
 //! dictionaries, system-level connectors, connection transformations (linear, mappings),
 //! parameter mappings, binary values, component types other than FMUs. The SSD is read
 //! with `quick-xml` + serde; every error names the file, the line and the element.
+//!
+//! What an SSP file references stays inside it ([`sources`]): an archive is unpacked
+//! confined and bounded ([`fmi2_import::unpack`]: regular files and folders only, limits on
+//! entries, size and compression ratio), and every `source` and input table `file` must name
+//! a file inside the archive (or the folder of an unpacked `.ssd`), unless
+//! `FESCYCLE_ALLOW_OUTSIDE_SOURCES=1`. Messages never quote the files' text.
 
 mod export;
 mod read;
+pub mod sources;
 pub mod xml;
 
-pub use export::{export, Exported};
+pub use export::{export, export_to, Exported};
 pub use read::{is_ssp, read};
 
 use crate::error::Result;

@@ -1,5 +1,6 @@
 //! Reading an SSP system into a [`Scenario`] (see the [module documentation](super)).
 
+use super::sources::{self, Sources};
 use super::xml::{self, Component, Connector, Parameter, ParameterBinding, ParameterSet, Ssd};
 use crate::error::{Error, Location, Result};
 use crate::scenario::{
@@ -8,6 +9,7 @@ use crate::scenario::{
 };
 use crate::values::{Override, ParamValue, VarRef};
 use crate::Num;
+use fmi2_import::unpack::{clip, read_bounded, redacted, Limits, MAX_XML_ENV};
 use fmi2_import::{Causality, ModelInfo, VarType};
 use quick_xml::events::Event;
 use std::collections::HashMap;
@@ -24,24 +26,31 @@ pub fn is_ssp(path: &Path) -> bool {
 /// scenario. The archive is extracted into a temporary directory that the scenario keeps
 /// ([`Scenario::resources`]).
 pub fn read(path: &Path) -> Result<Scenario> {
-    let (ssd_path, shown, base, extracted) = locate(path)?;
-    let text = read_text(&ssd_path, &shown)?;
+    let limits = limits(path)?;
+    let (ssd_path, shown, base, extracted) = locate(path, &limits)?;
+    let text = read_text(&ssd_path, &shown, &limits)?;
     let doc = Doc::new(shown.clone(), &text)?;
     let root = doc.elements.first().map(|e| e.local.as_str()).unwrap_or("");
     if root != "SystemStructureDescription" {
         return Err(doc.error(0, &format!("the root element is <{root}>, not <ssd:SystemStructureDescription>: not an SSD file")));
     }
-    let ssd: Ssd = quick_xml::de::from_str(&text).map_err(|e| doc.error(0, &format!("not a readable SSP 1.0 SSD: {e}")))?;
+    let ssd: Ssd = quick_xml::de::from_str(&text).map_err(|e| doc.error(0, &format!("not a readable SSP 1.0 SSD: {}", redacted(&e.to_string()))))?;
     if !ssd.version.trim().starts_with("1.") {
         return Err(doc.error(0, &format!("SSP version \"{}\" is not supported (fescycle reads SSP 1.0)", ssd.version)));
     }
     let scenario_path = if extracted.is_some() { path.to_path_buf() } else { ssd_path.clone() };
-    Reader { doc, base, counters: HashMap::new(), infos: HashMap::new() }.scenario(ssd, scenario_path, extracted)
+    let sources = Sources { base, archive: extracted.is_some(), allow_outside: sources::outside_allowed() };
+    Reader { doc, sources, limits, counters: HashMap::new(), infos: HashMap::new() }.scenario(ssd, scenario_path, extracted)
+}
+
+/// The unpacking limits (environment variables), a bad one an error naming the file.
+fn limits(path: &Path) -> Result<Limits> {
+    Limits::from_env().map_err(|message| Error::Invalid { at: Location { file: path.to_path_buf(), line: 0, key: String::new() }, message })
 }
 
 /// (the SSD file, its name for messages, the directory relative paths resolve against, the
 /// extracted archive).
-fn locate(path: &Path) -> Result<(PathBuf, PathBuf, PathBuf, Option<Arc<tempfile::TempDir>>)> {
+fn locate(path: &Path, limits: &Limits) -> Result<(PathBuf, PathBuf, PathBuf, Option<Arc<tempfile::TempDir>>)> {
     let no_ssd = |dir: &Path| Error::Invalid {
         at: Location { file: path.to_path_buf(), line: 0, key: String::new() },
         message: format!(
@@ -54,7 +63,13 @@ fn locate(path: &Path) -> Result<(PathBuf, PathBuf, PathBuf, Option<Arc<tempfile
         if !ssd.is_file() {
             return Err(no_ssd(path));
         }
-        return Ok((ssd.clone(), ssd, path.to_path_buf(), None));
+        // The folder's SSD is read only if it is inside the folder (not a link out of it).
+        let sources = Sources { base: path.to_path_buf(), archive: false, allow_outside: sources::outside_allowed() };
+        let ssd_in = sources.resolve("SystemStructure.ssd", "file").map_err(|message| Error::Invalid {
+            at: Location { file: ssd.clone(), line: 0, key: String::new() },
+            message: message.replacen("its file", "the file", 1),
+        })?;
+        return Ok((ssd_in, ssd, path.to_path_buf(), None));
     }
     let is_archive = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
     if !is_archive {
@@ -67,11 +82,10 @@ fn locate(path: &Path) -> Result<(PathBuf, PathBuf, PathBuf, Option<Arc<tempfile
         message: format!("not a readable SSP archive (zip): {reason}"),
     };
     let mut zip = zip::ZipArchive::new(std::io::BufReader::new(file)).map_err(|e| bad(e.to_string()))?;
-    let dir = tempfile::Builder::new()
-        .prefix("fescycle-ssp-")
-        .tempdir()
-        .map_err(|e| Error::io(std::env::temp_dir(), "create a temporary directory", e))?;
-    zip.extract(dir.path()).map_err(|e| bad(format!("cannot extract it: {e}")))?;
+    let dir = fmi2_import::unpack::unpack(&mut zip, "ssp", limits).map_err(|reason| Error::Invalid {
+        at: Location { file: path.to_path_buf(), line: 0, key: String::new() },
+        message: format!("cannot unpack the SSP archive: {reason}"),
+    })?;
     let ssd = dir.path().join("SystemStructure.ssd");
     if !ssd.is_file() {
         return Err(no_ssd(dir.path()));
@@ -98,12 +112,11 @@ fn listing(dir: &Path) -> Option<String> {
     (!out.is_empty()).then(|| out.join(", "))
 }
 
-fn read_text(path: &Path, shown: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(shown, "read the SSD", e))?;
-    String::from_utf8(bytes).map_err(|_| Error::Invalid {
-        at: Location { file: shown.to_path_buf(), line: 0, key: String::new() },
-        message: "it is not UTF-8 text".into(),
-    })
+/// An XML file of the system, read whole up to [`Limits::max_xml`] bytes.
+fn read_text(path: &Path, shown: &Path, limits: &Limits) -> Result<String> {
+    let invalid = |message: String| Error::Invalid { at: Location { file: shown.to_path_buf(), line: 0, key: String::new() }, message };
+    let bytes = read_bounded(path, limits.max_xml, MAX_XML_ENV).map_err(invalid)?;
+    String::from_utf8(bytes).map_err(|_| invalid("it is not UTF-8 text".into()))
 }
 
 /// One element of an XML text as written: for locating what a message is about.
@@ -121,7 +134,7 @@ impl ElementPos {
         let mut s = format!("<{}", self.qname);
         for (k, v) in &self.attrs {
             if keys.contains(&k.as_str()) {
-                s.push_str(&format!(" {k}=\"{v}\""));
+                s.push_str(&format!(" {k}=\"{}\"", clip(v)));
             }
         }
         s.push('>');
@@ -154,8 +167,8 @@ impl Doc {
                     let local = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
                     let mut attrs = Vec::new();
                     for a in e.attributes() {
-                        let a = a.map_err(|err| malformed(&file, line_of(pos), &err.to_string()))?;
-                        let v = a.unescape_value().map_err(|err| malformed(&file, line_of(pos), &err.to_string()))?;
+                        let a = a.map_err(|err| malformed(&file, line_of(pos), &redacted(&err.to_string())))?;
+                        let v = a.unescape_value().map_err(|err| malformed(&file, line_of(pos), &redacted(&err.to_string())))?;
                         attrs.push((String::from_utf8_lossy(a.key.as_ref()).into_owned(), v.into_owned()));
                     }
                     if is_start {
@@ -168,11 +181,11 @@ impl Doc {
                 }
                 Ok(Event::Eof) => break,
                 Ok(_) => {}
-                Err(e) => return Err(malformed(&file, line_of(r.error_position()), &e.to_string())),
+                Err(e) => return Err(malformed(&file, line_of(r.error_position()), &redacted(&e.to_string()))),
             }
         }
         if let Some(unclosed) = open.last() {
-            return Err(malformed(&file, text.lines().count(), &format!("the file ends inside <{unclosed}>")));
+            return Err(malformed(&file, text.lines().count(), &format!("the file ends inside <{}>", clip(unclosed))));
         }
         if elements.is_empty() {
             return Err(malformed(&file, 1, "it has no elements"));
@@ -205,7 +218,8 @@ fn malformed(file: &Path, line: usize, why: &str) -> Error {
 /// message can point at the element's line.
 struct Reader {
     doc: Doc,
-    base: PathBuf,
+    sources: Sources,
+    limits: Limits,
     counters: HashMap<&'static str, usize>,
     /// modelDescription of each FMU file.
     infos: HashMap<PathBuf, Arc<ModelInfo>>,
@@ -278,14 +292,14 @@ impl Reader {
             if ty != xml::FMU_TYPE {
                 return Err(Error::Invalid { at, message: format!("component type \"{ty}\" is not supported (only FMUs, {})", xml::FMU_TYPE) });
             }
-            let fmu = self.resolve(&c.source);
+            let fmu = self.resolve(&c.source, "source", &at)?;
             if !fmu.is_file() {
                 return Err(Error::Invalid {
                     at,
                     message: format!(
                         "its FMU {} is missing (files: {})",
-                        c.source,
-                        listing(&self.base).unwrap_or_else(|| "none".into())
+                        clip(&c.source),
+                        listing(&self.sources.base).unwrap_or_else(|| "none".into())
                     ),
                 });
             }
@@ -470,7 +484,7 @@ impl Reader {
                     }
                     let x = t.x.as_deref().map(|x| var_ref(x, &at)).transpose()?;
                     inputs.push(InputDecl {
-                        file: self.resolve(&t.file),
+                        file: self.resolve(&t.file, "file", &at)?,
                         x,
                         x_column: t.x_column.clone(),
                         period: t.period,
@@ -490,17 +504,10 @@ impl Reader {
         Ok(s)
     }
 
-    /// A path of the SSD (`resources/x.fmu`, maybe a `file:` URI or `./`-prefixed) against
-    /// the SSD's directory.
-    fn resolve(&self, source: &str) -> PathBuf {
-        let s = source.strip_prefix("file:").unwrap_or(source);
-        let s = s.strip_prefix("./").unwrap_or(s);
-        let p = Path::new(s);
-        if p.is_absolute() {
-            p.to_path_buf()
-        } else {
-            self.base.join(p)
-        }
+    /// A path of the SSD (`resources/x.fmu`, maybe `./`-prefixed) inside the archive or the
+    /// SSD's folder ([`Sources::resolve`]); `attr` and `at` name where it was written.
+    fn resolve(&self, reference: &str, attr: &str, at: &Location) -> Result<PathBuf> {
+        self.sources.resolve(reference, attr).map_err(|message| Error::Invalid { at: at.clone(), message })
     }
 
     fn info(&mut self, fmu: &Path, at: &Location) -> Result<Arc<ModelInfo>> {
@@ -539,15 +546,15 @@ impl Reader {
                 }
             }
             (Some(src), None) => {
-                let path = self.resolve(src);
+                let path = self.resolve(src, "source", &at)?;
                 if !path.is_file() {
-                    return Err(err(format!("its parameter file {src} is missing")));
+                    return Err(err(format!("its parameter file {} is missing", clip(src))));
                 }
-                let shown = PathBuf::from(format!("{} ({src})", self.doc.file.display()));
-                let text = read_text(&path, &shown)?;
+                let shown = PathBuf::from(format!("{} ({})", self.doc.file.display(), clip(src)));
+                let text = read_text(&path, &shown, &self.limits)?;
                 let doc = Doc::new(shown, &text)?;
                 let set: ParameterSet =
-                    quick_xml::de::from_str(&text).map_err(|e| doc.error(0, &format!("not a readable SSP 1.0 parameter set (.ssv): {e}")))?;
+                    quick_xml::de::from_str(&text).map_err(|e| doc.error(0, &format!("not a readable SSP 1.0 parameter set (.ssv): {}", redacted(&e.to_string()))))?;
                 for (n, p) in set.parameters.iter().flat_map(|p| p.parameters.iter()).enumerate() {
                     let pat = doc.nth("Parameter", n).map(|k| doc.at(k)).unwrap_or_else(|| doc.at(0));
                     out.push(parameter(p, prefix, &who, pat)?);
@@ -567,15 +574,15 @@ fn parameter(p: &Parameter, prefix: &str, who: &str, at: Location) -> Result<(St
         .ok_or_else(|| err(format!("parameter '{}' of {who} does not start with the binding's prefix '{prefix}'", p.name)))?
         .to_string();
     let value = if let Some(r) = &p.real {
-        let x: f64 = r.value.trim().parse().map_err(|_| err(format!("Real value \"{}\" is not a number", r.value)))?;
+        let x: f64 = r.value.trim().parse().map_err(|_| err(format!("Real value \"{}\" is not a number", clip(&r.value))))?;
         ParamValue::Real(x, r.unit.clone().filter(|u| !u.is_empty()))
     } else if let Some(i) = &p.integer {
-        ParamValue::Integer(i.value.trim().parse().map_err(|_| err(format!("Integer value \"{}\" is not an integer", i.value)))?)
+        ParamValue::Integer(i.value.trim().parse().map_err(|_| err(format!("Integer value \"{}\" is not an integer", clip(&i.value))))?)
     } else if let Some(b) = &p.boolean {
         ParamValue::Boolean(match b.value.trim() {
             "true" | "1" => true,
             "false" | "0" => false,
-            o => return Err(err(format!("Boolean value \"{o}\" is not true, false, 1 or 0"))),
+            o => return Err(err(format!("Boolean value \"{}\" is not true, false, 1 or 0", clip(o)))),
         })
     } else if let Some(s) = &p.string {
         ParamValue::Text(s.value.clone())
