@@ -263,10 +263,12 @@ pub fn read_entry<R: Read + Seek>(zip: &mut zip::ZipArchive<R>, name: &str, limi
     Ok(Some(out))
 }
 
-/// `rel` under `root`, resolved (symbolic links followed) and checked to stay inside `root`:
-/// `Ok(None)` when it does not exist, the reason when it leads outside.
+/// `rel` under `root` (an empty `root`: the current folder), resolved (symbolic links
+/// followed) and checked to stay inside `root`: `Ok(None)` when it does not exist, the reason
+/// when it leads outside.
 pub fn inside(root: &Path, rel: &Path) -> Result<Option<PathBuf>, String> {
-    let root = std::fs::canonicalize(root).map_err(|e| format!("cannot resolve {}: {e}", root.display()))?;
+    let root = if root.as_os_str().is_empty() { Path::new(".") } else { root };
+    let Ok(root) = std::fs::canonicalize(root) else { return Ok(None) };
     let Ok(p) = std::fs::canonicalize(root.join(rel)) else { return Ok(None) };
     if p.starts_with(&root) {
         Ok(Some(p))

@@ -171,6 +171,11 @@ fn finding_5_a_source_outside_the_ssp_is_refused_unless_allowed() {
     assert!(e.contains("<ssd:Component name=\"bike\"") && e.contains(&format!("its source \"{}\" is a URI (file:)", clip(&source))), "{e}");
     let o = fescycle(d.path()).args(["validate", "evil.ssp"]).env("FESCYCLE_ALLOW_OUTSIDE_SOURCES", "1").output().unwrap();
     assert!(o.status.success(), "allowed explicitly: {}", stderr(&o));
+    // An unpacked system named by its bare .ssd file name reads its own resources.
+    let un = d.path().join("u");
+    zip::ZipArchive::new(std::fs::File::open(d.path().join("system.ssp")).unwrap()).unwrap().extract(&un).unwrap();
+    let o = fescycle(d.path()).args(["validate", "SystemStructure.ssd"]).current_dir(&un).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
     assert!(leftovers(d.path()).is_empty(), "{:?}", leftovers(d.path()));
 }
 
