@@ -181,6 +181,7 @@ fn model_info_of(path: &Path, bytes: Option<Vec<u8>>) -> Result<ModelInfo> {
         None => return Err(md_err("the archive has no modelDescription.xml at its root".into())),
     };
     if let Some(v) = fmi2_spec::md::fmi_version(&xml).filter(|v| !v.trim().starts_with("2.")) {
+        let v = unpack::clip(&v);
         return Err(md_err(if v.trim().starts_with('3') {
             format!("this is an FMI 3.0 FMU (fmiVersion=\"{v}\"); this importer reads FMI 2.0 Co-Simulation FMUs")
         } else {

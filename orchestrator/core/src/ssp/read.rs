@@ -32,11 +32,11 @@ pub fn read(path: &Path) -> Result<Scenario> {
     let doc = Doc::new(shown.clone(), &text)?;
     let root = doc.elements.first().map(|e| e.local.as_str()).unwrap_or("");
     if root != "SystemStructureDescription" {
-        return Err(doc.error(0, &format!("the root element is <{root}>, not <ssd:SystemStructureDescription>: not an SSD file")));
+        return Err(doc.error(0, &format!("the root element is <{}>, not <ssd:SystemStructureDescription>: not an SSD file", clip(root))));
     }
     let ssd: Ssd = quick_xml::de::from_str(&text).map_err(|e| doc.error(0, &format!("not a readable SSP 1.0 SSD: {}", redacted(&e.to_string()))))?;
     if !ssd.version.trim().starts_with("1.") {
-        return Err(doc.error(0, &format!("SSP version \"{}\" is not supported (fescycle reads SSP 1.0)", ssd.version)));
+        return Err(doc.error(0, &format!("SSP version \"{}\" is not supported (fescycle reads SSP 1.0)", clip(&ssd.version))));
     }
     let scenario_path = if extracted.is_some() { path.to_path_buf() } else { ssd_path.clone() };
     let sources = Sources { base, archive: extracted.is_some(), allow_outside: sources::outside_allowed() };
