@@ -94,8 +94,12 @@ impl Fmu {
             library: rel.clone(),
             reason,
         })?;
+        let resource_uri = file_uri(&dir.path().join("resources"));
+        // Loading runs its code: a child process does it first (crate::probe).
+        crate::probe::before_load(path, &lib_path, &rel, &info.guid, &resource_uri)?;
         // SAFETY: loading a shared library runs its initialisers; an FMU binary is trusted
-        // code by the nature of co-simulation (the user asked to run it).
+        // code by the nature of co-simulation (the user asked to run it), and it loaded
+        // and instantiated in a child process without crashing.
         let library = unsafe { Library::new(&lib_path) }.map_err(|e| Error::LoadLibrary {
             fmu: path.to_path_buf(),
             library: rel.clone(),
@@ -112,7 +116,6 @@ impl Fmu {
                 reason: format!("fmi2GetVersion returns \"{version}\", not \"2.0\""),
             });
         }
-        let resource_uri = file_uri(&dir.path().join("resources"));
         Ok(Arc::new(Fmu { path: path.to_path_buf(), info, api, resource_uri, _library: library, _dir: dir }))
     }
 

@@ -76,6 +76,19 @@ pub enum Error {
     #[error("{}: fmi2Instantiate of instance '{instance}' failed (returned NULL){log}", fmu.display())]
     Instantiate { fmu: PathBuf, instance: String, log: LogLines },
 
+    /// The library crashed (a signal), hung or exited when a child process loaded it and
+    /// instantiated it once before this process would ([`crate::probe`]): it was not loaded here.
+    #[error("{}: its library `{library}` {how} when probed in a child process, so it was not loaded into this one ({hint})", fmu.display())]
+    ProbeFailed { fmu: PathBuf, library: String, how: String, hint: &'static str },
+
+    /// The worker process that probes libraries or runs an isolated FMU could not be used.
+    #[error("{}: {message}", fmu.display())]
+    Worker { fmu: PathBuf, message: String },
+
+    /// The worker process running an instance (`isolation = "process"`) died during a call.
+    #[error("instance '{instance}' ({}, isolation = \"process\"): its process {how} during {function}{}", fmu.display(), time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
+    WorkerDied { fmu: PathBuf, instance: String, function: &'static str, time: Option<f64>, how: String },
+
     /// An FMU call returned fmi2Error, fmi2Fatal, fmi2Discard or fmi2Pending.
     #[error("instance '{instance}': {function} returned {}{}{log}", status_name(*status as i32), time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
     FmuCall { instance: String, function: &'static str, status: Status, time: Option<f64>, log: LogLines },

@@ -67,7 +67,7 @@ type FixedLogger = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *cons
 
 /// [`logger`] as the variadic `fmi2CallbackLogger` (see its documentation for why this is
 /// sound on the platforms this importer supports).
-fn logger_ptr() -> Fmi2CallbackLogger {
+pub(crate) fn logger_ptr() -> Fmi2CallbackLogger {
     let f: FixedLogger = logger;
     // SAFETY: both are `extern "C"` function pointers of the same size; the calling-convention
     // argument is in the documentation of `logger`.
@@ -159,14 +159,14 @@ impl FmuInstance {
     }
 }
 
-unsafe extern "C" fn calloc_cb(n: usize, size: usize) -> *mut c_void {
+pub(crate) unsafe extern "C" fn calloc_cb(n: usize, size: usize) -> *mut c_void {
     extern "C" {
         fn calloc(n: usize, size: usize) -> *mut c_void;
     }
     calloc(n, size)
 }
 
-unsafe extern "C" fn free_cb(p: *mut c_void) {
+pub(crate) unsafe extern "C" fn free_cb(p: *mut c_void) {
     extern "C" {
         fn free(p: *mut c_void);
     }

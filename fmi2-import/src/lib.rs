@@ -41,6 +41,8 @@ pub mod error;
 pub mod instance;
 pub mod log;
 pub mod model_info;
+pub mod probe;
+pub mod remote;
 pub mod slave;
 
 pub use api::Fmi2Api;

@@ -18,7 +18,8 @@ value at fault.
 On import, the package points the native code at its own data unless the user chose
 otherwise: ``FES_FMU_DIR`` (the FMUs), ``FES_SCENARIO_DIR`` and ``FES_EXPERIMENT_DIR`` (the
 shipped scenario and experiment files) are set to the package's ``data`` folders when they
-are not already set.
+are not already set, and ``FESCYCLE_FMU_WORKER`` to the worker program it ships (which
+probes each FMU's library in a child process before it is loaded into this one).
 """
 
 from __future__ import annotations
@@ -31,6 +32,10 @@ _DATA = Path(__file__).resolve().parent / "data"
 for _env, _sub in (("FES_FMU_DIR", "fmu"), ("FES_SCENARIO_DIR", "scenarios"), ("FES_EXPERIMENT_DIR", "experiments")):
     if not os.environ.get(_env) and (_DATA / _sub).is_dir():
         os.environ[_env] = str(_DATA / _sub)
+# The worker program that probes FMU libraries before they are loaded into this process (and
+# runs instances with isolation = "process").
+if not os.environ.get("FESCYCLE_FMU_WORKER") and (_DATA / "bin" / "fescycle-fmu-worker").is_file():
+    os.environ["FESCYCLE_FMU_WORKER"] = str(_DATA / "bin" / "fescycle-fmu-worker")
 
 from ._native import FescycleError, Problem, SweepPlan, hypervolume  # noqa: E402
 from ._api import Run, Summary, batch, experiments, fmu_path, run, scenarios, validate  # noqa: E402

@@ -39,6 +39,9 @@ fn package_sets(sets: &[(&[&str], &Path)]) -> Result<Vec<PathBuf>, String> {
     // PyO3 macros add features to `syn` that, built apart, would rebuild the proc macros and
     // everything on them (faer's equator) a second time.
     cmd.args(["-p", "fescycle-cli", "-p", "fescycle-python"]);
+    // The worker that probes FMU libraries before the master loads them (and runs isolated
+    // instances): found next to `fescycle` and the test binaries, shipped in the wheel.
+    cmd.args(["-p", "fescycle-fmu-worker"]);
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
         return Err("cargo build --release of the FMU libraries, fescycle and the Python module failed".into());
@@ -64,9 +67,15 @@ fn package_sets(sets: &[(&[&str], &Path)]) -> Result<Vec<PathBuf>, String> {
 }
 
 /// Copy the FMUs (from `fmu_dir`), the shipped scenarios and the shipped experiments into
-/// `python/fescycle/data/` (not committed), where the wheel takes them as package data.
+/// `python/fescycle/data/` (not committed), where the wheel takes them as package data, and
+/// the worker program `fescycle-fmu-worker` into `data/bin` (the package points
+/// `FESCYCLE_FMU_WORKER` at it).
 pub fn python_data(fmu_dir: &Path) -> Result<(), String> {
     let data = root().join("python").join("fescycle").join("data");
+    let worker = target_dir().join("release").join("fescycle-fmu-worker");
+    let bin = data.join("bin");
+    fs::create_dir_all(&bin).map_err(|e| format!("cannot create {}: {e}", bin.display()))?;
+    fs::copy(&worker, bin.join("fescycle-fmu-worker")).map_err(|e| format!("cannot copy {}: {e}", worker.display()))?;
     let copies = [
         (fmu_dir.to_path_buf(), data.join("fmu"), "fmu"),
         (root().join("orchestrator").join("scenarios"), data.join("scenarios"), ""),

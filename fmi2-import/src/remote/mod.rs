@@ -1,0 +1,182 @@
+//! FMU instances in a worker process (`isolation = "process"`): [`RemoteInstance`] is a
+//! [`crate::Slave`] whose calls go over pipes to `fescycle-fmu-worker serve`, which opens the
+//! FMU, instantiates it and answers each call ([`serve`]). A library that crashes then kills
+//! only the worker: the call in progress returns [`crate::Error::WorkerDied`] naming the FMU,
+//! the instance, the function and the signal, and the master carries on (a run ends with
+//! status "failed" and the rows it recorded). The worker's temporary folders live in one
+//! the master owns and removes, so a crashed worker leaves none.
+//!
+//! The protocol ([`Req`] / [`Request`], [`Response`]) is postcard (a compact binary serde
+//! format: varint lengths, raw little-endian floats) in frames of a 4-byte little-endian
+//! length and the message; one request, one response, in order. The worker writes its
+//! responses to the stdout it was started with and points its own stdout at stderr, so an
+//! FMU that prints cannot corrupt the stream.
+
+mod proxy;
+mod serve;
+
+pub use proxy::RemoteInstance;
+pub use serve::serve;
+
+use serde::{Deserialize, Serialize};
+use std::io::{self, Read, Write};
+
+/// A request as the master writes it (borrowing its buffers); the same encoding as
+/// [`Request`], variant for variant.
+#[derive(Serialize)]
+pub enum Req<'a> {
+    SetupExperiment(f64, Option<f64>),
+    EnterInitializationMode,
+    ExitInitializationMode,
+    SetReal(&'a [u32], &'a [f64]),
+    SetInteger(&'a [u32], &'a [i32]),
+    SetBoolean(&'a [u32], &'a [bool]),
+    SetString(&'a [u32], &'a [&'a str]),
+    GetReal(&'a [u32]),
+    GetInteger(&'a [u32]),
+    GetBoolean(&'a [u32]),
+    GetString(&'a [u32]),
+    DoStep(f64, f64),
+    Terminated,
+    LastSuccessfulTime,
+    Reset,
+    Terminate,
+    TakeLog,
+}
+
+/// A request as the worker reads it.
+#[derive(Debug, Deserialize, PartialEq)]
+pub enum Request {
+    SetupExperiment(f64, Option<f64>),
+    EnterInitializationMode,
+    ExitInitializationMode,
+    SetReal(Vec<u32>, Vec<f64>),
+    SetInteger(Vec<u32>, Vec<i32>),
+    SetBoolean(Vec<u32>, Vec<bool>),
+    SetString(Vec<u32>, Vec<String>),
+    GetReal(Vec<u32>),
+    GetInteger(Vec<u32>),
+    GetBoolean(Vec<u32>),
+    GetString(Vec<u32>),
+    DoStep(f64, f64),
+    Terminated,
+    LastSuccessfulTime,
+    Reset,
+    Terminate,
+    TakeLog,
+}
+
+/// The worker's answer to a request (or, first of all, to opening the FMU: `Status(0)`).
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+pub enum Response {
+    /// The fmi2Status of a call that returned no values.
+    Status(i32),
+    Reals(i32, Vec<f64>),
+    Integers(i32, Vec<i32>),
+    Booleans(i32, Vec<bool>),
+    Strings(i32, Vec<String>),
+    Flag(bool),
+    Time(f64),
+    /// (status, category, message) of each log line.
+    Log(Vec<(i32, String, String)>),
+    Failed(WireError),
+}
+
+/// An error of the worker, as sent back.
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+pub enum WireError {
+    /// An [`crate::Error::FmuCall`], field for field.
+    FmuCall { instance: String, function: String, status: i32, time: Option<f64>, log: Vec<String> },
+    /// Anything else, as its message.
+    Other(String),
+}
+
+/// The largest frame either side accepts (a bound for a corrupted length).
+const MAX_FRAME: usize = 1 << 30;
+
+/// Encode `msg` as one frame into `buf` (cleared first) and write it in one call.
+pub(crate) fn write_frame<T: Serialize, W: Write>(w: &mut W, buf: &mut Vec<u8>, msg: &T) -> io::Result<()> {
+    buf.clear();
+    buf.extend_from_slice(&[0; 4]);
+    let mut v = postcard::to_extend(msg, std::mem::take(buf)).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e))?;
+    let len = (v.len() - 4) as u32;
+    v[..4].copy_from_slice(&len.to_le_bytes());
+    let r = w.write_all(&v).and_then(|_| w.flush());
+    *buf = v;
+    r
+}
+
+/// Read one frame into `buf`; `Ok(false)` at a clean end of the stream.
+pub(crate) fn read_frame<R: Read>(r: &mut R, buf: &mut Vec<u8>) -> io::Result<bool> {
+    let mut len = [0u8; 4];
+    match r.read_exact(&mut len) {
+        Ok(()) => {}
+        Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => return Ok(false),
+        Err(e) => return Err(e),
+    }
+    let n = u32::from_le_bytes(len) as usize;
+    if n > MAX_FRAME {
+        return Err(io::Error::new(io::ErrorKind::InvalidData, format!("a frame of {n} bytes")));
+    }
+    buf.resize(n, 0);
+    r.read_exact(buf)?;
+    Ok(true)
+}
+
+/// The names of the functions a [`Req`] calls, for errors (which hold `&'static str`).
+pub(crate) const FUNCTIONS: &[&str] = &[
+    "fmi2Instantiate",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2DoStep",
+    "fmi2GetBooleanStatus",
+    "fmi2GetRealStatus",
+    "fmi2Reset",
+    "fmi2Terminate",
+];
+
+/// `name` as one of [`FUNCTIONS`] ("an fmi2 function" for another).
+pub(crate) fn static_function(name: &str) -> &'static str {
+    FUNCTIONS.iter().find(|f| **f == name).copied().unwrap_or("an fmi2 function")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn round_trip(req: &Req) -> Request {
+        let mut buf = Vec::new();
+        let mut wire = Vec::new();
+        write_frame(&mut wire, &mut buf, req).unwrap();
+        let mut back = Vec::new();
+        assert!(read_frame(&mut wire.as_slice(), &mut back).unwrap());
+        postcard::from_bytes(&back).unwrap()
+    }
+
+    #[test]
+    fn borrowed_and_owned_requests_encode_alike() {
+        assert_eq!(round_trip(&Req::SetReal(&[1, 2], &[0.5, -1e300])), Request::SetReal(vec![1, 2], vec![0.5, -1e300]));
+        assert_eq!(round_trip(&Req::SetString(&[7], &["a b"])), Request::SetString(vec![7], vec!["a b".into()]));
+        assert_eq!(round_trip(&Req::DoStep(0.25, 0.005)), Request::DoStep(0.25, 0.005));
+        assert_eq!(round_trip(&Req::TakeLog), Request::TakeLog);
+        assert_eq!(round_trip(&Req::SetupExperiment(0.0, None)), Request::SetupExperiment(0.0, None));
+        assert_eq!(round_trip(&Req::GetBoolean(&[3, 4])), Request::GetBoolean(vec![3, 4]));
+    }
+
+    #[test]
+    fn a_clean_end_of_stream_is_not_an_error_and_a_cut_frame_is() {
+        let mut buf = Vec::new();
+        assert!(!read_frame(&mut [].as_slice(), &mut buf).unwrap());
+        assert!(read_frame(&mut [5u8, 0, 0, 0, 1].as_slice(), &mut buf).is_err());
+        assert!(read_frame(&mut [255u8, 255, 255, 255].as_slice(), &mut buf).is_err());
+    }
+}

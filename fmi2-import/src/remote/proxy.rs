@@ -1,0 +1,264 @@
+//! The master's side: a [`Slave`] whose every call is one request to the worker process and
+//! one response.
+
+use super::{read_frame, static_function, write_frame, Req, Response, WireError};
+use crate::error::{Error, LogLines, Result};
+use crate::log::LogLine;
+use crate::probe::{describe_exit, wait_timeout, worker_program, NO_PROBE_ENV};
+use crate::{Slave, Status};
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::time::Duration;
+
+/// One FMU instance running in its own worker process (`fescycle-fmu-worker serve`).
+pub struct RemoteInstance {
+    fmu: PathBuf,
+    name: String,
+    child: Child,
+    to: Option<ChildStdin>,
+    from: BufReader<ChildStdout>,
+    wbuf: Vec<u8>,
+    rbuf: Vec<u8>,
+    /// How the worker ended, once it has died (every later call fails the same way).
+    dead: Option<String>,
+    /// The worker's temporary folder (its extracted FMU): removed here, even after a crash.
+    dir: Option<tempfile::TempDir>,
+}
+
+impl RemoteInstance {
+    /// Start a worker that opens `fmu` and instantiates `instance` in it; the errors of
+    /// opening or instantiating are the worker's, naming the FMU.
+    pub fn spawn(fmu: &Path, instance: &str) -> Result<RemoteInstance> {
+        let worker_err = |message: String| Error::Worker { fmu: fmu.to_path_buf(), message };
+        let program = worker_program().map_err(|m| worker_err(format!("cannot run instance '{instance}' in a worker process: {m}")))?;
+        let dir = tempfile::Builder::new()
+            .prefix("fescycle-fmu-")
+            .tempdir()
+            .map_err(|e| Error::io(std::env::temp_dir(), "create a temporary directory", e))?;
+        let mut cmd = Command::new(&program);
+        cmd.arg("serve").arg(fmu).arg(instance).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::inherit());
+        cmd.env(NO_PROBE_ENV, "1");
+        for var in ["TMPDIR", "TMP", "TEMP"] {
+            cmd.env(var, dir.path());
+        }
+        let mut child = cmd.spawn().map_err(|e| worker_err(format!("cannot start {} for instance '{instance}': {e}", program.display())))?;
+        let (Some(to), Some(from)) = (child.stdin.take(), child.stdout.take()) else {
+            let _ = child.kill();
+            return Err(worker_err("the worker's pipes are missing".into()));
+        };
+        let mut r = RemoteInstance {
+            fmu: fmu.to_path_buf(),
+            name: instance.to_string(),
+            child,
+            to: Some(to),
+            from: BufReader::new(from),
+            wbuf: Vec::new(),
+            rbuf: Vec::new(),
+            dead: None,
+            dir: Some(dir),
+        };
+        match r.receive("fmi2Instantiate", None)? {
+            Response::Status(_) => Ok(r),
+            other => Err(r.unexpected(other, "fmi2Instantiate")),
+        }
+    }
+
+    /// The `.fmu` file it runs.
+    pub fn fmu_path(&self) -> &Path {
+        &self.fmu
+    }
+
+    /// One request and its response; a `Failed` response is the error it carries.
+    fn call(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Response> {
+        if let Some(how) = &self.dead {
+            return Err(self.died(how.clone(), function, time));
+        }
+        let sent = match self.to.as_mut() {
+            Some(to) => write_frame(to, &mut self.wbuf, req).is_ok(),
+            None => false,
+        };
+        if !sent {
+            return Err(self.death(function, time));
+        }
+        self.receive(function, time)
+    }
+
+    fn receive(&mut self, function: &'static str, time: Option<f64>) -> Result<Response> {
+        match read_frame(&mut self.from, &mut self.rbuf) {
+            Ok(true) => {}
+            _ => return Err(self.death(function, time)),
+        }
+        match postcard::from_bytes::<Response>(&self.rbuf) {
+            Ok(Response::Failed(e)) => Err(self.error(e)),
+            Ok(r) => Ok(r),
+            Err(e) => Err(Error::Worker { fmu: self.fmu.clone(), message: format!("instance '{}': undecodable answer from the worker ({e})", self.name) }),
+        }
+    }
+
+    /// The worker stopped answering: wait for it (killing it after 2 s) and say how it ended.
+    fn death(&mut self, function: &'static str, time: Option<f64>) -> Error {
+        self.to = None;
+        let how = match wait_timeout(&mut self.child, Duration::from_secs(2)) {
+            Some(s) => describe_exit(s),
+            None => {
+                let _ = self.child.kill();
+                let _ = self.child.wait();
+                "stopped answering (killed)".to_string()
+            }
+        };
+        let how = how.replace(" before finishing", "");
+        self.dead = Some(how.clone());
+        self.dir = None;
+        self.died(how, function, time)
+    }
+
+    fn died(&self, how: String, function: &'static str, time: Option<f64>) -> Error {
+        Error::WorkerDied { fmu: self.fmu.clone(), instance: self.name.clone(), function, time, how }
+    }
+
+    fn error(&self, e: WireError) -> Error {
+        match e {
+            WireError::FmuCall { instance, function, status, time, log } => {
+                Error::FmuCall { instance, function: static_function(&function), status: Status::from_c(status), time, log: LogLines(log) }
+            }
+            WireError::Other(m) => Error::Worker { fmu: self.fmu.clone(), message: format!("instance '{}' (in a worker process): {m}", self.name) },
+        }
+    }
+
+    fn unexpected(&self, r: Response, function: &'static str) -> Error {
+        Error::Worker {
+            fmu: self.fmu.clone(),
+            message: format!("instance '{}': the worker answered {function} with {}", self.name, variant(&r)),
+        }
+    }
+
+    fn status(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Status> {
+        match self.call(req, function, time)? {
+            Response::Status(s) => Ok(Status::from_c(s)),
+            other => Err(self.unexpected(other, function)),
+        }
+    }
+}
+
+fn variant(r: &Response) -> &'static str {
+    match r {
+        Response::Status(_) => "a status",
+        Response::Reals(..) => "Reals",
+        Response::Integers(..) => "Integers",
+        Response::Booleans(..) => "Booleans",
+        Response::Strings(..) => "Strings",
+        Response::Flag(_) => "a flag",
+        Response::Time(_) => "a time",
+        Response::Log(_) => "a log",
+        Response::Failed(_) => "an error",
+    }
+}
+
+/// Copy `got` into `out`, which must have as many values.
+fn fill<T: Copy>(out: &mut [T], got: &[T], name: &str, function: &'static str) -> Result<()> {
+    if got.len() != out.len() {
+        return Err(Error::FmuCall {
+            instance: name.to_string(),
+            function,
+            status: Status::Error,
+            time: None,
+            log: LogLines(vec![format!("(importer) {} values asked for, {} received from the worker", out.len(), got.len())]),
+        });
+    }
+    out.copy_from_slice(got);
+    Ok(())
+}
+
+impl Slave for RemoteInstance {
+    fn instance_name(&self) -> &str {
+        &self.name
+    }
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<Status> {
+        self.status(&Req::SetupExperiment(start_time, stop_time), "fmi2SetupExperiment", None)
+    }
+    fn enter_initialization_mode(&mut self) -> Result<Status> {
+        self.status(&Req::EnterInitializationMode, "fmi2EnterInitializationMode", None)
+    }
+    fn exit_initialization_mode(&mut self) -> Result<Status> {
+        self.status(&Req::ExitInitializationMode, "fmi2ExitInitializationMode", None)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status> {
+        self.status(&Req::SetReal(vrs, values), "fmi2SetReal", None)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status> {
+        self.status(&Req::SetInteger(vrs, values), "fmi2SetInteger", None)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status> {
+        self.status(&Req::SetBoolean(vrs, values), "fmi2SetBoolean", None)
+    }
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status> {
+        self.status(&Req::SetString(vrs, values), "fmi2SetString", None)
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
+        match self.call(&Req::GetReal(vrs), "fmi2GetReal", None)? {
+            Response::Reals(s, v) => fill(out, &v, &self.name, "fmi2GetReal").map(|_| Status::from_c(s)),
+            other => Err(self.unexpected(other, "fmi2GetReal")),
+        }
+    }
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status> {
+        match self.call(&Req::GetInteger(vrs), "fmi2GetInteger", None)? {
+            Response::Integers(s, v) => fill(out, &v, &self.name, "fmi2GetInteger").map(|_| Status::from_c(s)),
+            other => Err(self.unexpected(other, "fmi2GetInteger")),
+        }
+    }
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status> {
+        match self.call(&Req::GetBoolean(vrs), "fmi2GetBoolean", None)? {
+            Response::Booleans(s, v) => fill(out, &v, &self.name, "fmi2GetBoolean").map(|_| Status::from_c(s)),
+            other => Err(self.unexpected(other, "fmi2GetBoolean")),
+        }
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
+        self.status(&Req::DoStep(t, h), "fmi2DoStep", Some(t))
+    }
+    fn get_string(&mut self, vrs: &[u32], out: &mut Vec<String>) -> Result<Status> {
+        match self.call(&Req::GetString(vrs), "fmi2GetString", None)? {
+            Response::Strings(s, v) => {
+                *out = v;
+                Ok(Status::from_c(s))
+            }
+            other => Err(self.unexpected(other, "fmi2GetString")),
+        }
+    }
+    fn terminated(&mut self) -> Result<bool> {
+        match self.call(&Req::Terminated, "fmi2GetBooleanStatus", None)? {
+            Response::Flag(b) => Ok(b),
+            other => Err(self.unexpected(other, "fmi2GetBooleanStatus")),
+        }
+    }
+    fn last_successful_time(&mut self) -> Result<f64> {
+        match self.call(&Req::LastSuccessfulTime, "fmi2GetRealStatus", None)? {
+            Response::Time(t) => Ok(t),
+            other => Err(self.unexpected(other, "fmi2GetRealStatus")),
+        }
+    }
+    fn reset(&mut self) -> Result<Status> {
+        self.status(&Req::Reset, "fmi2Reset", None)
+    }
+    fn terminate(&mut self) -> Result<Status> {
+        self.status(&Req::Terminate, "fmi2Terminate", None)
+    }
+    fn take_log(&mut self) -> Vec<LogLine> {
+        match self.call(&Req::TakeLog, "fmi2GetBooleanStatus", None) {
+            Ok(Response::Log(lines)) => lines.into_iter().map(|(status, category, message)| LogLine { status, category, message }).collect(),
+            _ => Vec::new(),
+        }
+    }
+}
+
+impl Drop for RemoteInstance {
+    fn drop(&mut self) {
+        // Closing its stdin ends the worker (fmi2FreeInstance, then exit).
+        self.to = None;
+        if self.dead.is_none() && wait_timeout(&mut self.child, Duration::from_secs(5)).is_none() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+        self.dir = None;
+    }
+}

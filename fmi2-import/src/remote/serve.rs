@@ -1,0 +1,132 @@
+//! The worker's side: open the FMU, instantiate it, answer requests until the master closes
+//! the pipe.
+
+use super::{read_frame, write_frame, Request, Response, WireError};
+use crate::error::Error;
+use crate::{Fmu, FmuInstance, Slave, Status};
+use std::io::Write;
+use std::path::Path;
+
+/// `fescycle-fmu-worker serve <fmu> <instance>`: open `fmu` (in this process: the master
+/// turned probing off for it), instantiate `instance` and serve requests on stdin/stdout
+/// until stdin ends; the process's exit code (0 after a clean end).
+pub fn serve(fmu: &Path, instance: &str) -> i32 {
+    let Some(mut out) = protocol_stdout() else {
+        return 2;
+    };
+    let mut input = std::io::stdin().lock();
+    let mut wbuf = Vec::new();
+    let mut rbuf = Vec::new();
+    let mut inst = match Fmu::open(fmu).and_then(|f| f.instantiate(instance)) {
+        Ok(i) => i,
+        Err(e) => {
+            let _ = write_frame(&mut out, &mut wbuf, &Response::Failed(wire(e)));
+            return 1;
+        }
+    };
+    if write_frame(&mut out, &mut wbuf, &Response::Status(Status::Ok as i32)).is_err() {
+        return 1;
+    }
+    let mut strings = Vec::new();
+    loop {
+        match read_frame(&mut input, &mut rbuf) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(_) => return 1,
+        }
+        let response = match postcard::from_bytes::<Request>(&rbuf) {
+            Ok(req) => answer(&mut inst, req, &mut strings),
+            Err(e) => Response::Failed(WireError::Other(format!("the worker cannot decode a request ({e})"))),
+        };
+        if write_frame(&mut out, &mut wbuf, &response).is_err() {
+            return 1;
+        }
+    }
+    drop(inst);
+    0
+}
+
+/// The stdout the master reads, with this process's own stdout (fd 1, where an FMU's
+/// `printf` goes) pointed at stderr.
+fn protocol_stdout() -> Option<impl Write> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::FromRawFd;
+        // SAFETY: plain fd calls on this process's standard descriptors.
+        unsafe {
+            let fd = libc::dup(1);
+            if fd < 0 || libc::dup2(2, 1) < 0 {
+                return None;
+            }
+            Some(std::io::BufWriter::new(std::fs::File::from_raw_fd(fd)))
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        Some(std::io::stdout())
+    }
+}
+
+fn status_or<T>(r: crate::Result<Status>, ok: impl FnOnce(i32) -> T, err: impl FnOnce(WireError) -> T) -> T {
+    match r {
+        Ok(s) => ok(s as i32),
+        Err(e) => err(wire(e)),
+    }
+}
+
+fn answer(inst: &mut FmuInstance, req: Request, strings: &mut Vec<String>) -> Response {
+    let st = |r: crate::Result<Status>| status_or(r, Response::Status, Response::Failed);
+    match req {
+        Request::SetupExperiment(t, stop) => st(inst.setup_experiment(t, stop)),
+        Request::EnterInitializationMode => st(inst.enter_initialization_mode()),
+        Request::ExitInitializationMode => st(inst.exit_initialization_mode()),
+        Request::SetReal(vrs, v) => st(inst.set_real(&vrs, &v)),
+        Request::SetInteger(vrs, v) => st(inst.set_integer(&vrs, &v)),
+        Request::SetBoolean(vrs, v) => st(inst.set_boolean(&vrs, &v)),
+        Request::SetString(vrs, v) => {
+            let refs: Vec<&str> = v.iter().map(String::as_str).collect();
+            st(inst.set_string(&vrs, &refs))
+        }
+        Request::GetReal(vrs) => {
+            let mut out = vec![0.0; vrs.len()];
+            let r = inst.get_real(&vrs, &mut out);
+            status_or(r, |s| Response::Reals(s, out), Response::Failed)
+        }
+        Request::GetInteger(vrs) => {
+            let mut out = vec![0; vrs.len()];
+            let r = inst.get_integer(&vrs, &mut out);
+            status_or(r, |s| Response::Integers(s, out), Response::Failed)
+        }
+        Request::GetBoolean(vrs) => {
+            let mut out = vec![false; vrs.len()];
+            let r = inst.get_boolean(&vrs, &mut out);
+            status_or(r, |s| Response::Booleans(s, out), Response::Failed)
+        }
+        Request::GetString(vrs) => {
+            let r = inst.get_string(&vrs, strings);
+            status_or(r, |s| Response::Strings(s, std::mem::take(strings)), Response::Failed)
+        }
+        Request::DoStep(t, h) => st(inst.do_step(t, h)),
+        Request::Terminated => match inst.terminated() {
+            Ok(b) => Response::Flag(b),
+            Err(e) => Response::Failed(wire(e)),
+        },
+        Request::LastSuccessfulTime => match inst.last_successful_time() {
+            Ok(t) => Response::Time(t),
+            Err(e) => Response::Failed(wire(e)),
+        },
+        Request::Reset => st(inst.reset()),
+        Request::Terminate => st(inst.terminate()),
+        Request::TakeLog => Response::Log(inst.take_log().into_iter().map(|l| (l.status, l.category, l.message)).collect()),
+    }
+}
+
+/// An error as sent to the master.
+fn wire(e: Error) -> WireError {
+    match e {
+        Error::FmuCall { instance, function, status, time, log } => {
+            WireError::FmuCall { instance, function: function.to_string(), status: status as i32, time, log: log.0 }
+        }
+        other => WireError::Other(other.to_string()),
+    }
+}

@@ -1,0 +1,78 @@
+//! Shared helpers of the worker's tests: the packaged FMUs, copies of them with a patched
+//! library, and the worker program of this build.
+#![allow(dead_code)]
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// The packaged FMUs ($FES_FMU_DIR or <workspace>/target/fmu); panics (the test fails) when
+/// `name` is missing.
+pub fn fmu(name: &str) -> PathBuf {
+    let dir = std::env::var_os("FES_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu"));
+    let f = dir.join(name);
+    assert!(f.is_file(), "{} is missing: run `cargo xtask package --tests`, or set FES_FMU_DIR", f.display());
+    f
+}
+
+/// The packaged test FMUs ($FES_TEST_FMU_DIR or <workspace>/target/fmu-test).
+pub fn test_fmu(name: &str) -> PathBuf {
+    let dir = std::env::var_os("FES_TEST_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu-test"));
+    let f = dir.join(name);
+    assert!(f.is_file(), "{} is missing: run `cargo xtask package --tests`, or set FES_TEST_FMU_DIR", f.display());
+    f
+}
+
+/// Point the master at this build's worker program.
+pub fn use_this_worker() {
+    std::env::set_var("FESCYCLE_FMU_WORKER", env!("CARGO_BIN_EXE_fescycle-fmu-worker"));
+    std::env::remove_var("FESCYCLE_NO_PROBE");
+}
+
+/// A copy of the FMU `src` at `dest` whose shared library (`binaries/linux64/*.so`) `patch`
+/// changed; every other entry as it was.
+pub fn patched(src: &Path, dest: &Path, patch: impl FnOnce(&mut Vec<u8>)) {
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dest).unwrap());
+    let mut patch = Some(patch);
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        let name = e.name().to_string();
+        let mut bytes = Vec::new();
+        e.read_to_end(&mut bytes).unwrap();
+        if name.starts_with("binaries/") && name.ends_with(".so") {
+            if let Some(p) = patch.take() {
+                p(&mut bytes);
+            }
+        }
+        let opts = zip::write::SimpleFileOptions::default().unix_permissions(0o755);
+        zout.start_file(name, opts).unwrap();
+        zout.write_all(&bytes).unwrap();
+    }
+    zout.finish().unwrap();
+}
+
+/// Folders `fescycle-fmu-*` in `dir`.
+pub fn fmu_folders(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .map(|r| r.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with("fescycle-fmu-")).collect())
+        .unwrap_or_default()
+}
+
+/// A small seeded generator (xorshift64*), so each run corrupts the same bytes.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    pub fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+}
