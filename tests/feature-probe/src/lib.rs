@@ -17,6 +17,11 @@
 //!   simulation (`fmi2DoStep` returns `fmi2Discard`, `fmi2Terminated` is true).
 //!
 //! Inputs are held over each communication step.
+//!
+//! For the master's crash tests (issue 23), the environment variable
+//! `FEATURE_PROBE_ABORT_AT` (seconds) makes the first step that reaches that time abort the
+//! process (`abort()`, SIGABRT), as a faulty FMU's library would crash: read when the
+//! instance is initialised, unset in any normal use.
 
 use fmi2_export::{Context, EnumerationType, Model, Modes, Start, Values, Variable};
 use serde::{Deserialize, Serialize};
@@ -107,6 +112,9 @@ fmi2_export::fmu_variables! {
 pub struct FeatureProbe {
     params: Params,
     steps: i32,
+    /// `FEATURE_PROBE_ABORT_AT`: the time at which a step aborts the process (tests only).
+    #[serde(skip)]
+    abort_at: Option<f64>,
 }
 
 impl FeatureProbe {
@@ -143,12 +151,13 @@ impl Model for FeatureProbe {
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {
-        FeatureProbe { params: Params::default(), steps: 0 }
+        FeatureProbe { params: Params::default(), steps: 0, abort_at: None }
     }
 
     fn initialize(&mut self, values: &mut Values, _start_time: f64, _ctx: &mut Context) -> Result<(), String> {
         self.params = read_parameters(values).map_err(|e| e.join("; "))?;
         self.steps = 0;
+        self.abort_at = std::env::var("FEATURE_PROBE_ABORT_AT").ok().and_then(|v| v.trim().parse().ok());
         self.outputs(values)
     }
 
@@ -163,6 +172,9 @@ impl Model for FeatureProbe {
         self.steps = self.steps.saturating_add(1);
         self.outputs(values)?;
         let end = t + h;
+        if self.abort_at.is_some_and(|a| end >= a) {
+            std::process::abort();
+        }
         if end >= p.stop_at - 1e-9 * p.stop_at.abs().max(1.0) {
             ctx.request_termination(format!("stop_at = {} s reached", fmi2_export::Num(p.stop_at)));
         }

@@ -44,6 +44,7 @@ struct RawSimulation {
     order: Option<S<Vec<S<String>>>>,
     initialization: Option<S<String>>,
     time_grid: Option<S<String>>,
+    isolation: Option<S<toml::Value>>,
 }
 
 #[derive(Deserialize)]
@@ -102,6 +103,9 @@ fn scenario(src: &Source, raw: Raw) -> Result<Scenario> {
     s.description = raw.description.as_ref().map(|d| d.get_ref().clone()).unwrap_or_default();
     s.instances = instances(src, &raw.instances)?;
     s.order = order(src, &s, raw.simulation.get_ref().order.as_ref())?;
+    if let Some(i) = &raw.simulation.get_ref().isolation {
+        s.isolation = isolation(src, &s, i)?;
+    }
     s.parameters = parameters(src, &s, raw.parameters.as_ref())?;
     if let Some(files) = &raw.parameter_files {
         let written = std::mem::take(&mut s.parameters);
@@ -224,6 +228,38 @@ fn order(src: &Source, s: &Scenario, raw: Option<&S<Vec<S<String>>>>) -> Result<
         return Err(src.err(o, "simulation.order", format!("order must list every instance once; missing: {}", missing.join(", "))));
     }
     Ok(order)
+}
+
+/// `[simulation] isolation`: "none", "process" (every instance) or a list of the instances
+/// to run in a worker process of their own.
+fn isolation(src: &Source, s: &Scenario, raw: &S<toml::Value>) -> Result<Isolation> {
+    let key = "simulation.isolation";
+    match raw.get_ref() {
+        toml::Value::String(t) => match t.trim().to_ascii_lowercase().as_str() {
+            "none" => Ok(Isolation::None),
+            "process" => Ok(Isolation::Process),
+            _ => Err(src.err(raw, key, format!("unknown isolation \"{}\" (use \"none\", \"process\" or a list of instance names)", short(t)))),
+        },
+        toml::Value::Array(a) => {
+            let mut out = Vec::with_capacity(a.len());
+            for (k, v) in a.iter().enumerate() {
+                let at = src.at(raw, format!("{key}[{k}]"));
+                let name = v.as_str().ok_or_else(|| Error::Invalid { at: at.clone(), message: "an instance name is a string".into() })?;
+                s.check_instance(name, &at)?;
+                out.push(s.instance_index(name).expect("checked"));
+            }
+            Ok(Isolation::Instances(out))
+        }
+        _ => Err(src.err(raw, key, "isolation is \"none\", \"process\" or a list of instance names")),
+    }
+}
+
+/// `t` cut to 60 characters ("..." after), for messages.
+fn short(t: &str) -> String {
+    match t.char_indices().nth(60) {
+        Some((i, _)) => format!("{}...", &t[..i]),
+        None => t.to_string(),
+    }
 }
 
 /// `[parameters.<instance>]`: the instances checked, the values as written.

@@ -55,6 +55,20 @@ pub fn whole_nanoseconds(x: f64) -> bool {
     (x * 1e9 - (x * 1e9).round()).abs() <= 1e-3
 }
 
+/// Which instances run in a worker process of their own (`[simulation] isolation`), through
+/// [`fmi2_import::remote::RemoteInstance`]: a crash of their library ends the run with an
+/// error naming them instead of ending the master.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum Isolation {
+    /// Every FMU in the master's process (`"none"`, the default).
+    #[default]
+    None,
+    /// Every instance in a process of its own (`"process"`).
+    Process,
+    /// These instances (by index) in a process of their own (a list of instance names).
+    Instances(Vec<usize>),
+}
+
 /// One entry of `[instances]`.
 #[derive(Clone, Debug)]
 pub struct InstanceDecl {
@@ -126,6 +140,8 @@ pub struct Scenario {
     pub algorithm: Algorithm,
     pub initialization: Initialization,
     pub time_grid: TimeGrid,
+    /// Instances run out of process.
+    pub isolation: Isolation,
     /// Indices into `instances`, in stepping order (Gauss-Seidel) / initialisation order.
     pub order: Vec<usize>,
     pub instances: Vec<InstanceDecl>,
@@ -160,6 +176,7 @@ impl Scenario {
             algorithm: Algorithm::default(),
             initialization: Initialization::default(),
             time_grid: TimeGrid::default(),
+            isolation: Isolation::None,
             order: Vec::new(),
             instances: Vec::new(),
             parameters: Vec::new(),
@@ -182,6 +199,15 @@ impl Scenario {
                 (d.name.clone(), id)
             })
             .collect()
+    }
+
+    /// Whether instance `i` runs in a worker process of its own ([`Isolation`]).
+    pub fn isolated(&self, i: usize) -> bool {
+        match &self.isolation {
+            Isolation::None => false,
+            Isolation::Process => true,
+            Isolation::Instances(v) => v.contains(&i),
+        }
     }
 
     /// Index of an instance by name.

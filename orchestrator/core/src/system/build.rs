@@ -43,6 +43,7 @@ impl System {
             infos: self.slots.iter().map(|s| s.info.clone()).collect(),
             fmu_of: vec![None; self.slots.len()],
             fmus: Vec::new(),
+            isolated: vec![None; self.slots.len()],
         };
         let mut plan = Plan::empty(self.slots.len());
         for p in parameters {
@@ -66,15 +67,24 @@ struct Models {
     fmu_of: Vec<Option<Arc<Fmu>>>,
     /// The FMU files opened, each once.
     fmus: Vec<Arc<Fmu>>,
+    /// The FMU file of each instance run in a worker process (`isolation`), else `None`.
+    isolated: Vec<Option<PathBuf>>,
 }
 
 impl Models {
     fn resolve(scenario: &Scenario, opts: &BuildOptions) -> Result<Models> {
         let n = scenario.instances.len();
-        let mut m = Models { infos: Vec::with_capacity(n), fmu_of: Vec::with_capacity(n), fmus: Vec::new() };
+        let mut m = Models { infos: Vec::with_capacity(n), fmu_of: Vec::with_capacity(n), fmus: Vec::new(), isolated: vec![None; n] };
         let mut loaded: HashMap<PathBuf, (Arc<Fmu>, Arc<ModelInfo>)> = HashMap::new();
-        for decl in &scenario.instances {
-            if opts.monolithic {
+        let mut described: HashMap<PathBuf, Arc<ModelInfo>> = HashMap::new();
+        for (i, decl) in scenario.instances.iter().enumerate() {
+            if !opts.monolithic && scenario.isolated(i) {
+                // Run in a worker process: only its modelDescription is read here.
+                let path = paths::resolve_fmu(&decl.fmu, &scenario.path, &opts.fmu_dir, &decl.at)?;
+                m.infos.push(super::isolated::model_info(&path, &mut described)?);
+                m.fmu_of.push(None);
+                m.isolated[i] = Some(path);
+            } else if opts.monolithic {
                 let id = Path::new(&decl.fmu).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
                 let info =
                     linked_model_info(&id).ok_or_else(|| Error::UnknownModel { at: decl.at.clone(), model: id.clone() })?;
@@ -127,9 +137,10 @@ impl Models {
     fn instantiate(&self, scenario: &Scenario) -> Result<Vec<Box<dyn Slave>>> {
         let mut slaves = Vec::with_capacity(scenario.instances.len());
         for (i, decl) in scenario.instances.iter().enumerate() {
-            slaves.push(match &self.fmu_of[i] {
-                Some(fmu) => Box::new(fmu.instantiate(&decl.name)?) as Box<dyn Slave>,
-                None => linked_slave(&self.infos[i].model_identifier, &decl.name).expect("model checked when resolving"),
+            slaves.push(match (&self.fmu_of[i], &self.isolated[i]) {
+                (Some(fmu), _) => Box::new(fmu.instantiate(&decl.name)?) as Box<dyn Slave>,
+                (None, Some(path)) => super::isolated::spawn(path, &decl.name)?,
+                (None, None) => linked_slave(&self.infos[i].model_identifier, &decl.name).expect("model checked when resolving"),
             });
         }
         Ok(slaves)
@@ -678,7 +689,8 @@ impl System {
             init_order,
             grid_ns: (t0_ns, h_ns),
             monolithic,
-            fmu_of: models.fmu_of.iter().map(|f| f.as_ref().map(|f| f.path().to_path_buf())).collect(),
+            fmu_of: models.fmu_of.iter().zip(&models.isolated).map(|(f, i)| f.as_ref().map(|f| f.path().to_path_buf()).or(i.clone())).collect(),
+            isolated_files: super::isolated::files(&models.isolated),
             fmus: models.fmus,
             initialized: false,
             terminating: None,

@@ -39,6 +39,7 @@
 
 mod build;
 mod initialise;
+mod isolated;
 mod step;
 mod table;
 
@@ -207,6 +208,8 @@ pub struct System {
     fmus: Vec<Arc<Fmu>>,
     /// The FMU file of each instance (`None` on the monolithic path).
     fmu_of: Vec<Option<PathBuf>>,
+    /// The FMU files run in worker processes (`isolation`), each once.
+    isolated_files: Vec<PathBuf>,
     initialized: bool,
     /// Set during a step when an instance asked to end the simulation: (instance, its last
     /// successful time).
@@ -236,7 +239,7 @@ impl System {
     }
     /// The loaded FMU files.
     pub fn fmu_files(&self) -> Vec<PathBuf> {
-        self.fmus.iter().map(|f| f.path().to_path_buf()).collect()
+        self.fmus.iter().map(|f| f.path().to_path_buf()).chain(self.isolated_files.iter().filter(|p| !self.fmus.iter().any(|f| f.path() == p.as_path())).cloned()).collect()
     }
     /// The FMU file of each instance (`None` on the monolithic path).
     pub fn instance_fmu_files(&self) -> &[Option<PathBuf>] {

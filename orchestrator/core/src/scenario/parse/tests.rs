@@ -178,3 +178,20 @@ fn documents(text: &str, key: &str) -> bool {
         }),
     }
 }
+
+#[test]
+fn isolation_is_none_process_or_a_list_of_instances() {
+    let with = |v: &str| parse(&OK.replace("stop_time = 1.0", &format!("stop_time = 1.0\nisolation = {v}")));
+    assert_eq!(parse(OK).unwrap().isolation, Isolation::None);
+    assert_eq!(with("\"process\"").unwrap().isolation, Isolation::Process);
+    assert_eq!(with("\"none\"").unwrap().isolation, Isolation::None);
+    let s = with("[\"b\"]").unwrap();
+    assert_eq!(s.isolation, Isolation::Instances(vec![1]));
+    assert!(!s.isolated(0) && s.isolated(1));
+    let e = with("\"threads\"").unwrap_err().to_string();
+    assert!(e.contains("simulation.isolation") && e.contains("unknown isolation \"threads\" (use \"none\", \"process\""), "{e}");
+    let e = with("[\"c\"]").unwrap_err().to_string();
+    assert!(e.contains("simulation.isolation[0]") && e.contains("no instance 'c'"), "{e}");
+    let e = with(&format!("\"{}\"", "x".repeat(500))).unwrap_err().to_string();
+    assert!(e.len() < 300 && e.contains("xxx..."), "the value is cut short: {e}");
+}
