@@ -8,7 +8,10 @@
 //!
 //! The protocol ([`Req`] / [`Request`], [`Response`]) is postcard (a compact binary serde
 //! format: varint lengths, raw little-endian floats) in frames of a 4-byte little-endian
-//! length and the message; one request, one response, in order. The worker writes its
+//! length and the message; one response per request, in order. The `fmi2Set*` calls are
+//! pipelined: the master sends them without waiting and reads their answers with the next
+//! call's (a failed set is the error of that call, naming `fmi2Set*`; a warning is merged
+//! into its status), so a step costs one round trip per `fmi2DoStep` and `fmi2Get*`. The worker writes its
 //! responses to the stdout it was started with and points its own stdout at stderr, so an
 //! FMU that prints cannot corrupt the stream.
 
@@ -94,14 +97,21 @@ pub enum WireError {
 /// The largest frame either side accepts (a bound for a corrupted length).
 const MAX_FRAME: usize = 1 << 30;
 
-/// Encode `msg` as one frame into `buf` (cleared first) and write it in one call.
+/// Encode `msg` as one frame into `buf` (cleared first), write it in one call and flush.
 pub(crate) fn write_frame<T: Serialize, W: Write>(w: &mut W, buf: &mut Vec<u8>, msg: &T) -> io::Result<()> {
+    write_frame_unflushed(w, buf, msg)?;
+    w.flush()
+}
+
+/// [`write_frame`] without the flush (requests that are answered later, see
+/// [`RemoteInstance`]'s pipelined set calls).
+pub(crate) fn write_frame_unflushed<T: Serialize, W: Write>(w: &mut W, buf: &mut Vec<u8>, msg: &T) -> io::Result<()> {
     buf.clear();
     buf.extend_from_slice(&[0; 4]);
     let mut v = postcard::to_extend(msg, std::mem::take(buf)).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e))?;
     let len = (v.len() - 4) as u32;
     v[..4].copy_from_slice(&len.to_le_bytes());
-    let r = w.write_all(&v).and_then(|_| w.flush());
+    let r = w.write_all(&v);
     *buf = v;
     r
 }

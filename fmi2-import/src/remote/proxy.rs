@@ -1,12 +1,13 @@
 //! The master's side: a [`Slave`] whose every call is one request to the worker process and
 //! one response.
 
-use super::{read_frame, static_function, write_frame, Req, Response, WireError};
+use super::{read_frame, static_function, write_frame_unflushed, Req, Response, WireError};
 use crate::error::{Error, LogLines, Result};
 use crate::log::LogLine;
 use crate::probe::{describe_exit, wait_timeout, worker_program, NO_PROBE_ENV};
 use crate::{Slave, Status};
-use std::io::BufReader;
+use std::collections::VecDeque;
+use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::time::Duration;
@@ -16,8 +17,12 @@ pub struct RemoteInstance {
     fmu: PathBuf,
     name: String,
     child: Child,
-    to: Option<ChildStdin>,
+    to: Option<BufWriter<ChildStdin>>,
     from: BufReader<ChildStdout>,
+    /// The functions of the set calls sent and not answered yet, oldest first.
+    pending: VecDeque<&'static str>,
+    /// The worst status of the answered set calls, merged into the next call's.
+    carried: Status,
     wbuf: Vec<u8>,
     rbuf: Vec<u8>,
     /// How the worker ended, once it has died (every later call fails the same way).
@@ -51,8 +56,10 @@ impl RemoteInstance {
             fmu: fmu.to_path_buf(),
             name: instance.to_string(),
             child,
-            to: Some(to),
+            to: Some(BufWriter::new(to)),
             from: BufReader::new(from),
+            pending: VecDeque::new(),
+            carried: Status::Ok,
             wbuf: Vec::new(),
             rbuf: Vec::new(),
             dead: None,
@@ -69,19 +76,73 @@ impl RemoteInstance {
         &self.fmu
     }
 
-    /// One request and its response; a `Failed` response is the error it carries.
+    /// One request and its response; a `Failed` response is the error it carries. The
+    /// answers of the pipelined set calls are read first: the first failed one is the error,
+    /// the worst status is kept in `carried`.
     fn call(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Response> {
+        self.send(req, function, time, true)?;
+        let failed_set = self.drain();
+        let r = self.receive(function, time);
+        match failed_set {
+            Some(e) => Err(e),
+            None => r,
+        }
+    }
+
+    /// A set call, sent without waiting for its answer (read with the next call's).
+    fn defer(&mut self, req: &Req, function: &'static str) -> Result<Status> {
+        self.send(req, function, None, false)?;
+        self.pending.push_back(function);
+        if self.pending.len() >= 64 {
+            if let Some(e) = self.drain() {
+                return Err(e);
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    fn send(&mut self, req: &Req, function: &'static str, time: Option<f64>, flush: bool) -> Result<()> {
         if let Some(how) = &self.dead {
             return Err(self.died(how.clone(), function, time));
         }
         let sent = match self.to.as_mut() {
-            Some(to) => write_frame(to, &mut self.wbuf, req).is_ok(),
+            Some(to) => write_frame_unflushed(to, &mut self.wbuf, req).is_ok() && (!flush || to.flush().is_ok()),
             None => false,
         };
         if !sent {
-            return Err(self.death(function, time));
+            let first = self.pending.front().copied().unwrap_or(function);
+            return Err(self.death(first, time));
         }
-        self.receive(function, time)
+        Ok(())
+    }
+
+    /// Read the answers of the pending set calls: the first error (a dead worker at once).
+    fn drain(&mut self) -> Option<Error> {
+        if let Some(to) = self.to.as_mut() {
+            let _ = to.flush();
+        }
+        let mut first = None;
+        while let Some(function) = self.pending.pop_front() {
+            match self.receive(function, None) {
+                Ok(Response::Status(s)) => self.carried = self.carried.max(Status::from_c(s)),
+                Ok(other) => {
+                    first.get_or_insert(self.unexpected(other, function));
+                }
+                Err(e @ Error::WorkerDied { .. }) => {
+                    self.pending.clear();
+                    return Some(e);
+                }
+                Err(e) => {
+                    first.get_or_insert(e);
+                }
+            }
+        }
+        first
+    }
+
+    /// `s` merged with the carried status of the set calls answered since the last call.
+    fn merged(&mut self, s: i32) -> Status {
+        std::mem::replace(&mut self.carried, Status::Ok).max(Status::from_c(s))
     }
 
     fn receive(&mut self, function: &'static str, time: Option<f64>) -> Result<Response> {
@@ -135,7 +196,7 @@ impl RemoteInstance {
 
     fn status(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Status> {
         match self.call(req, function, time)? {
-            Response::Status(s) => Ok(Status::from_c(s)),
+            Response::Status(s) => Ok(self.merged(s)),
             other => Err(self.unexpected(other, function)),
         }
     }
@@ -184,32 +245,32 @@ impl Slave for RemoteInstance {
         self.status(&Req::ExitInitializationMode, "fmi2ExitInitializationMode", None)
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status> {
-        self.status(&Req::SetReal(vrs, values), "fmi2SetReal", None)
+        self.defer(&Req::SetReal(vrs, values), "fmi2SetReal")
     }
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status> {
-        self.status(&Req::SetInteger(vrs, values), "fmi2SetInteger", None)
+        self.defer(&Req::SetInteger(vrs, values), "fmi2SetInteger")
     }
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status> {
-        self.status(&Req::SetBoolean(vrs, values), "fmi2SetBoolean", None)
+        self.defer(&Req::SetBoolean(vrs, values), "fmi2SetBoolean")
     }
     fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status> {
-        self.status(&Req::SetString(vrs, values), "fmi2SetString", None)
+        self.defer(&Req::SetString(vrs, values), "fmi2SetString")
     }
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
         match self.call(&Req::GetReal(vrs), "fmi2GetReal", None)? {
-            Response::Reals(s, v) => fill(out, &v, &self.name, "fmi2GetReal").map(|_| Status::from_c(s)),
+            Response::Reals(s, v) => fill(out, &v, &self.name, "fmi2GetReal").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetReal")),
         }
     }
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status> {
         match self.call(&Req::GetInteger(vrs), "fmi2GetInteger", None)? {
-            Response::Integers(s, v) => fill(out, &v, &self.name, "fmi2GetInteger").map(|_| Status::from_c(s)),
+            Response::Integers(s, v) => fill(out, &v, &self.name, "fmi2GetInteger").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetInteger")),
         }
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status> {
         match self.call(&Req::GetBoolean(vrs), "fmi2GetBoolean", None)? {
-            Response::Booleans(s, v) => fill(out, &v, &self.name, "fmi2GetBoolean").map(|_| Status::from_c(s)),
+            Response::Booleans(s, v) => fill(out, &v, &self.name, "fmi2GetBoolean").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetBoolean")),
         }
     }
@@ -220,7 +281,7 @@ impl Slave for RemoteInstance {
         match self.call(&Req::GetString(vrs), "fmi2GetString", None)? {
             Response::Strings(s, v) => {
                 *out = v;
-                Ok(Status::from_c(s))
+                Ok(self.merged(s))
             }
             other => Err(self.unexpected(other, "fmi2GetString")),
         }

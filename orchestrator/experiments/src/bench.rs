@@ -7,6 +7,8 @@
 //!   ABI), the system built once (unzip, `dlopen`, instantiate: reported as `build_s`) and
 //!   reused between runs with `fmi2Reset`, each run = initialisation + every step, with no
 //!   observer (the master still gathers the recorded row every `record.every` steps);
+//! - **FMUs, isolated**: the same with every FMU in a worker process of its own
+//!   (`isolation = "process"`: each FMI call one request and one response over pipes);
 //! - **monolithic**: the same with the model crates linked directly (same master, no FMI);
 //! - **FMUs with results**: as `fescycle run --no-figures` does (CSV streamed, metrics,
 //!   summary), to show what writing results adds;
@@ -177,6 +179,13 @@ pub fn measure(args: &Options) -> Result<Measured> {
     let build_s = t.elapsed().as_secs_f64();
     let fmu = time_runs(&mut fmu_sys, args.repeat)?;
     drop(fmu_sys);
+    // 1b. Every FMU in a worker process of its own (`isolation = "process"`): each call
+    // a request and a response over pipes.
+    let mut isolated_scenario = scenario.clone();
+    isolated_scenario.isolation = fescycle::scenario::Isolation::Process;
+    let mut isolated_sys = System::build(&isolated_scenario, &build(false, false))?;
+    let isolated = time_runs(&mut isolated_sys, args.repeat)?;
+    drop(isolated_sys);
     let mut mono_sys = System::build(&scenario, &build(true, false))?;
     let mono = time_runs(&mut mono_sys, args.repeat)?;
     drop(mono_sys);
@@ -211,6 +220,7 @@ pub fn measure(args: &Options) -> Result<Measured> {
         "build": if cfg!(debug_assertions) { "debug" } else { "release" },
         "cores_used": 1,
         "fmu": { "build_s": build_s, "timing": fmu.json(steps, seconds) },
+        "fmu_isolated": { "timing": isolated.json(steps, seconds) },
         "monolithic": { "timing": mono.json(steps, seconds) },
         "fmu_with_results": { "timing": full.json(steps, seconds) },
         "ratio_fmu_over_monolithic": ratio,

@@ -32,6 +32,9 @@ pub fn render(r: &Value) -> String {
         );
     };
     row(&mut out, "FMUs (FMI 2.0 CS)", &r["fmu"]["timing"]);
+    if r["fmu_isolated"].is_object() {
+        row(&mut out, "FMUs, isolation = \"process\"", &r["fmu_isolated"]["timing"]);
+    }
     row(&mut out, "monolithic (crates linked)", &r["monolithic"]["timing"]);
     row(&mut out, "FMUs + CSV + metrics + summary", &r["fmu_with_results"]["timing"]);
     let _ = writeln!(out,
