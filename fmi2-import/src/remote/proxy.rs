@@ -183,7 +183,12 @@ impl RemoteInstance {
             WireError::FmuCall { instance, function, status, time, log } => {
                 Error::FmuCall { instance, function: static_function(&function), status: Status::from_c(status), time, log: LogLines(log) }
             }
-            WireError::Other(m) => Error::Worker { fmu: self.fmu.clone(), message: format!("instance '{}' (in a worker process): {m}", self.name) },
+            WireError::Other(m) => {
+                // The worker's message names the FMU first, as this error does.
+                let prefix = format!("{}: ", self.fmu.display());
+                let m = m.strip_prefix(&prefix).unwrap_or(&m);
+                Error::Worker { fmu: self.fmu.clone(), message: format!("instance '{}' (in a worker process): {m}", self.name) }
+            }
         }
     }
 

@@ -58,5 +58,19 @@ fn an_isolated_fmu_runs_as_in_process_and_its_crash_ends_the_run_with_its_rows()
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows.len(), 1 + 5, "the header and the rows of t = 0, 0.1, .., 0.4 s:\n{csv}");
     assert_eq!(rows, full.lines().take(rows.len()).collect::<Vec<_>>(), "the rows so far, as in process");
+
+    // The FMU's own errors come back as from an instance loaded here, with its log; a set
+    // call's error (answered with the next call) names the set function.
+    use fmi2_import::Slave;
+    let mut p = fmi2_import::remote::RemoteInstance::spawn(&test_fmu("feature_probe.fmu"), "p").unwrap();
+    assert_eq!(p.set_integer(&[0], &[3]).unwrap(), fmi2_import::Status::Ok, "sent, answered later");
+    let e = p.get_real(&[200], &mut [0.0]).unwrap_err().to_string();
+    assert!(e.starts_with("instance 'p': fmi2SetInteger returned fmi2Error; the FMU logged:"), "{e}");
+    let mut x = [0.0];
+    p.get_real(&[200], &mut x).unwrap();
+    assert_eq!(x, [1.0], "the start value of x");
+    let e = fmi2_import::remote::RemoteInstance::spawn(&dir.path().join("missing.fmu"), "q").err().unwrap().to_string();
+    assert!(e.contains("missing.fmu") && e.contains("(in a worker process)"), "{e}");
+    drop(p);
     assert_eq!(fmu_folders(tmp.path()), Vec::<String>::new(), "no temporary folder left");
 }

@@ -1,0 +1,81 @@
+//! `fescycle` and an FMU whose library crashes (issue 23, finding 4 and `isolation =
+//! "process"`): the command ends with an error naming the FMU and the signal, never by the
+//! signal itself, and leaves no temporary folder.
+
+#[path = "../../core/tests/common/mod.rs"]
+mod common;
+use std::io::{Read, Write};
+use std::path::Path;
+use std::process::Command;
+
+/// A copy of the FMU `src` at `dest` with its library patched.
+fn patched(src: &Path, dest: &Path, patch: impl FnOnce(&mut Vec<u8>)) {
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dest).unwrap());
+    let mut patch = Some(patch);
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        let name = e.name().to_string();
+        let mut bytes = Vec::new();
+        e.read_to_end(&mut bytes).unwrap();
+        if name.ends_with(".so") {
+            if let Some(p) = patch.take() {
+                p(&mut bytes);
+            }
+        }
+        zout.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+        zout.write_all(&bytes).unwrap();
+    }
+    zout.finish().unwrap();
+}
+
+fn leftovers(tmp: &Path) -> Vec<String> {
+    std::fs::read_dir(tmp).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with("fescycle-fmu-")).collect()
+}
+
+#[test]
+fn a_corrupted_library_is_an_error_naming_the_fmu_not_a_segfault() {
+    let d = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    patched(&common::fmu_dir().join("fes_bike.fmu"), &d.path().join("evil.fmu"), |b| b[87] ^= 0x40);
+    std::fs::write(d.path().join("sc.toml"), "[simulation]\nstop_time = 0.05\nstep = 0.005\n[instances]\nbike = \"evil.fmu\"\n").unwrap();
+    for cmd in ["validate", "run"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_fescycle"))
+            .current_dir(d.path())
+            .args([cmd, "./sc.toml", "--out", "out"].iter().take(if cmd == "run" { 4 } else { 2 }))
+            .env("TMPDIR", tmp.path())
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{cmd}: {e}");
+        assert!(e.contains("evil.fmu: its library `binaries/linux64/fes_bike.so` crashed (SIG"), "{cmd}: {e}");
+        assert_eq!(leftovers(tmp.path()), Vec::<String>::new(), "{cmd}");
+    }
+}
+
+#[test]
+fn an_isolated_fmu_that_aborts_mid_run_fails_the_run_and_keeps_its_rows() {
+    let d = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let fmu = common::test_fmu_dir().join("feature_probe.fmu");
+    let sc = format!(
+        "[simulation]\nstop_time = 1.0\nstep = 0.1\nisolation = \"process\"\n[instances]\np = \"{}\"\n[record]\nvariables = [\"p.x\", \"p.steps\"]\n",
+        fmu.display()
+    );
+    std::fs::write(d.path().join("sc.toml"), sc).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fescycle"))
+        .current_dir(d.path())
+        .args(["run", "./sc.toml", "--out", "out", "--no-figures", "--quiet"])
+        .env("TMPDIR", tmp.path())
+        .env("FEATURE_PROBE_ABORT_AT", "0.35")
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("instance 'p' (") && e.contains("its process crashed (SIGABRT) during fmi2DoStep at t = 0.30000000000000004 s"), "{e}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.path().join("out/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    let csv = std::fs::read_to_string(d.path().join("out/results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4, "header and t = 0, 0.1, 0.2, 0.3:\n{csv}");
+    assert_eq!(leftovers(tmp.path()), Vec::<String>::new());
+}
