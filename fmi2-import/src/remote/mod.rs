@@ -11,7 +11,9 @@
 //! length and the message; one response per request, in order. The `fmi2Set*` calls are
 //! pipelined: the master sends them without waiting and reads their answers with the next
 //! call's (a failed set is the error of that call, naming `fmi2Set*`; a warning is merged
-//! into its status), so a step costs one round trip per `fmi2DoStep` and `fmi2Get*`. The worker writes its
+//! into its status); and `fmi2DoStep` carries the Real, Integer and Boolean reads that followed
+//! the previous step, whose values come back with its answer. So a communication step costs one
+//! round trip per instance. The worker writes its
 //! responses to the stdout it was started with and points its own stdout at stderr, so an
 //! FMU that prints cannot corrupt the stream.
 
@@ -45,6 +47,9 @@ pub enum Req<'a> {
     Reset,
     Terminate,
     TakeLog,
+    /// `fmi2DoStep(t, h)`, then `fmi2GetReal`, `fmi2GetInteger` and `fmi2GetBoolean` of
+    /// these value references (the reads that followed the previous step), in one round trip.
+    DoStepGet(f64, f64, &'a [u32], &'a [u32], &'a [u32]),
 }
 
 /// A request as the worker reads it.
@@ -67,6 +72,7 @@ pub enum Request {
     Reset,
     Terminate,
     TakeLog,
+    DoStepGet(f64, f64, Vec<u32>, Vec<u32>, Vec<u32>),
 }
 
 /// The worker's answer to a request (or, first of all, to opening the FMU: `Status(0)`).
@@ -83,6 +89,9 @@ pub enum Response {
     /// (status, category, message) of each log line.
     Log(Vec<(i32, String, String)>),
     Failed(WireError),
+    /// The answer to `DoStepGet`: the worst status, and the values read (`None` when a
+    /// read failed: the master then asks again, call by call, to get its error).
+    Stepped(i32, Option<(Vec<f64>, Vec<i32>, Vec<bool>)>),
 }
 
 /// An error of the worker, as sent back.
@@ -180,6 +189,7 @@ mod tests {
         assert_eq!(round_trip(&Req::TakeLog), Request::TakeLog);
         assert_eq!(round_trip(&Req::SetupExperiment(0.0, None)), Request::SetupExperiment(0.0, None));
         assert_eq!(round_trip(&Req::GetBoolean(&[3, 4])), Request::GetBoolean(vec![3, 4]));
+        assert_eq!(round_trip(&Req::DoStepGet(1.0, 0.5, &[1], &[], &[2, 3])), Request::DoStepGet(1.0, 0.5, vec![1], vec![], vec![2, 3]));
     }
 
     #[test]

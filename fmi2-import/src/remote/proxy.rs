@@ -23,6 +23,13 @@ pub struct RemoteInstance {
     pending: VecDeque<&'static str>,
     /// The worst status of the answered set calls, merged into the next call's.
     carried: Status,
+    /// The Real, Integer and Boolean reads that followed the last step (being recorded) and
+    /// the previous one (sent with the next step).
+    recording: Reads,
+    recording_on: bool,
+    plan: Reads,
+    /// The values read with the last step, until another call than those reads.
+    prefetched: Option<(Vec<f64>, Vec<i32>, Vec<bool>)>,
     wbuf: Vec<u8>,
     rbuf: Vec<u8>,
     /// How the worker ended, once it has died (every later call fails the same way).
@@ -60,6 +67,10 @@ impl RemoteInstance {
             from: BufReader::new(from),
             pending: VecDeque::new(),
             carried: Status::Ok,
+            recording: Reads::default(),
+            recording_on: false,
+            plan: Reads::default(),
+            prefetched: None,
             wbuf: Vec::new(),
             rbuf: Vec::new(),
             dead: None,
@@ -74,6 +85,45 @@ impl RemoteInstance {
     /// The `.fmu` file it runs.
     pub fn fmu_path(&self) -> &Path {
         &self.fmu
+    }
+
+    /// Any call but the reads after a step: the values read with the step are stale now, and
+    /// the reads recorded since the step are the ones to send with the next.
+    fn other_call(&mut self) {
+        self.prefetched = None;
+        self.finish_recording();
+    }
+
+    fn finish_recording(&mut self) {
+        if self.recording_on {
+            std::mem::swap(&mut self.plan, &mut self.recording);
+            self.recording_on = false;
+        }
+    }
+
+    /// `fmi2DoStep`, with the reads that followed the previous step in the same round trip.
+    fn step(&mut self, t: f64, h: f64) -> Result<Status> {
+        self.finish_recording();
+        self.prefetched = None;
+        let plan = std::mem::take(&mut self.plan);
+        let r = if plan.is_empty() {
+            self.call(&Req::DoStep(t, h), "fmi2DoStep", Some(t))
+        } else {
+            self.call(&Req::DoStepGet(t, h, &plan.real, &plan.int, &plan.bool), "fmi2DoStep", Some(t))
+        };
+        self.plan = plan;
+        self.recording.real.clone_from(&self.plan.real);
+        self.recording.int.clone_from(&self.plan.int);
+        self.recording.bool.clone_from(&self.plan.bool);
+        self.recording_on = true;
+        match r? {
+            Response::Status(s) => Ok(self.merged(s)),
+            Response::Stepped(s, values) => {
+                self.prefetched = values;
+                Ok(self.merged(s))
+            }
+            other => Err(self.unexpected(other, "fmi2DoStep")),
+        }
     }
 
     /// One request and its response; a `Failed` response is the error it carries. The
@@ -91,6 +141,7 @@ impl RemoteInstance {
 
     /// A set call, sent without waiting for its answer (read with the next call's).
     fn defer(&mut self, req: &Req, function: &'static str) -> Result<Status> {
+        self.other_call();
         self.send(req, function, None, false)?;
         self.pending.push_back(function);
         if self.pending.len() >= 64 {
@@ -200,10 +251,25 @@ impl RemoteInstance {
     }
 
     fn status(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Status> {
+        self.other_call();
         match self.call(req, function, time)? {
             Response::Status(s) => Ok(self.merged(s)),
             other => Err(self.unexpected(other, function)),
         }
+    }
+}
+
+/// The value references of the Real, Integer and Boolean reads after a step.
+#[derive(Default)]
+struct Reads {
+    real: Vec<u32>,
+    int: Vec<u32>,
+    bool: Vec<u32>,
+}
+
+impl Reads {
+    fn is_empty(&self) -> bool {
+        self.real.is_empty() && self.int.is_empty() && self.bool.is_empty()
     }
 }
 
@@ -218,6 +284,7 @@ fn variant(r: &Response) -> &'static str {
         Response::Time(_) => "a time",
         Response::Log(_) => "a log",
         Response::Failed(_) => "an error",
+        Response::Stepped(..) => "a step's values",
     }
 }
 
@@ -262,25 +329,49 @@ impl Slave for RemoteInstance {
         self.defer(&Req::SetString(vrs, values), "fmi2SetString")
     }
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
+        if self.recording_on && self.recording.real != vrs {
+            self.recording.real.clear();
+            self.recording.real.extend_from_slice(vrs);
+        }
+        if let Some(v) = self.prefetched.as_ref().filter(|_| self.plan.real == vrs && out.len() == vrs.len()) {
+            out.copy_from_slice(&v.0);
+            return Ok(Status::Ok);
+        }
         match self.call(&Req::GetReal(vrs), "fmi2GetReal", None)? {
             Response::Reals(s, v) => fill(out, &v, &self.name, "fmi2GetReal").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetReal")),
         }
     }
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status> {
+        if self.recording_on && self.recording.int != vrs {
+            self.recording.int.clear();
+            self.recording.int.extend_from_slice(vrs);
+        }
+        if let Some(v) = self.prefetched.as_ref().filter(|_| self.plan.int == vrs && out.len() == vrs.len()) {
+            out.copy_from_slice(&v.1);
+            return Ok(Status::Ok);
+        }
         match self.call(&Req::GetInteger(vrs), "fmi2GetInteger", None)? {
             Response::Integers(s, v) => fill(out, &v, &self.name, "fmi2GetInteger").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetInteger")),
         }
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status> {
+        if self.recording_on && self.recording.bool != vrs {
+            self.recording.bool.clear();
+            self.recording.bool.extend_from_slice(vrs);
+        }
+        if let Some(v) = self.prefetched.as_ref().filter(|_| self.plan.bool == vrs && out.len() == vrs.len()) {
+            out.copy_from_slice(&v.2);
+            return Ok(Status::Ok);
+        }
         match self.call(&Req::GetBoolean(vrs), "fmi2GetBoolean", None)? {
             Response::Booleans(s, v) => fill(out, &v, &self.name, "fmi2GetBoolean").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetBoolean")),
         }
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
-        self.status(&Req::DoStep(t, h), "fmi2DoStep", Some(t))
+        self.step(t, h)
     }
     fn get_string(&mut self, vrs: &[u32], out: &mut Vec<String>) -> Result<Status> {
         match self.call(&Req::GetString(vrs), "fmi2GetString", None)? {

@@ -117,6 +117,17 @@ fn answer(inst: &mut FmuInstance, req: Request, strings: &mut Vec<String>) -> Re
         },
         Request::Reset => st(inst.reset()),
         Request::Terminate => st(inst.terminate()),
+        Request::DoStepGet(t, h, reals, ints, bools) => match inst.do_step(t, h) {
+            Err(e) => Response::Failed(wire(e)),
+            Ok(s) => {
+                let (mut r, mut i, mut b) = (vec![0.0; reals.len()], vec![0; ints.len()], vec![false; bools.len()]);
+                let read = [inst.get_real(&reals, &mut r), inst.get_integer(&ints, &mut i), inst.get_boolean(&bools, &mut b)];
+                match read.iter().try_fold(s, |w, x| x.as_ref().ok().map(|x| w.max(*x))) {
+                    Some(worst) => Response::Stepped(worst as i32, Some((r, i, b))),
+                    None => Response::Stepped(s as i32, None),
+                }
+            }
+        },
         Request::TakeLog => Response::Log(inst.take_log().into_iter().map(|l| (l.status, l.category, l.message)).collect()),
     }
 }
