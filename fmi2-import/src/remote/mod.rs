@@ -103,6 +103,10 @@ pub enum WireError {
     Other(String),
 }
 
+/// The protocol's version: the master passes it to `serve`, which refuses another (a worker
+/// program left from another build). Bumped with any change to [`Req`] or [`Response`].
+pub const PROTOCOL: u32 = 2;
+
 /// The largest frame either side accepts (a bound for a corrupted length).
 const MAX_FRAME: usize = 1 << 30;
 

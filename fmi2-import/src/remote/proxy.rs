@@ -49,7 +49,7 @@ impl RemoteInstance {
             .tempdir()
             .map_err(|e| Error::io(std::env::temp_dir(), "create a temporary directory", e))?;
         let mut cmd = Command::new(&program);
-        cmd.arg("serve").arg(fmu).arg(instance).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::inherit());
+        cmd.arg("serve").arg(fmu).arg(instance).arg(super::PROTOCOL.to_string()).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::inherit());
         cmd.env(NO_PROBE_ENV, "1");
         for var in ["TMPDIR", "TMP", "TEMP"] {
             cmd.env(var, dir.path());

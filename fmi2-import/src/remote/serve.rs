@@ -1,22 +1,39 @@
 //! The worker's side: open the FMU, instantiate it, answer requests until the master closes
 //! the pipe.
 
-use super::{read_frame, write_frame, Request, Response, WireError};
+use super::{read_frame, write_frame, Request, Response, WireError, PROTOCOL};
 use crate::error::Error;
 use crate::{Fmu, FmuInstance, Slave, Status};
 use std::io::Write;
 use std::path::Path;
 
-/// `fescycle-fmu-worker serve <fmu> <instance>`: open `fmu` (in this process: the master
-/// turned probing off for it), instantiate `instance` and serve requests on stdin/stdout
-/// until stdin ends; the process's exit code (0 after a clean end).
-pub fn serve(fmu: &Path, instance: &str) -> i32 {
+/// `fescycle-fmu-worker serve <fmu> <instance> <protocol>`: open `fmu` (in this process: the
+/// master turned probing off for it), instantiate `instance` and serve requests on
+/// stdin/stdout until stdin ends; the process's exit code (0 after a clean end). A master
+/// speaking another [`PROTOCOL`] gets an error saying so.
+pub fn serve(fmu: &Path, instance: &str, protocol: &str) -> i32 {
+    // Ctrl-C reaches the whole process group: the master stops the run cleanly and closes the
+    // pipe, which ends this process; dying of SIGINT here would fail the run instead.
+    #[cfg(unix)]
+    // SAFETY: setting a signal disposition before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGINT, libc::SIG_IGN);
+    }
     let Some(mut out) = protocol_stdout() else {
         return 2;
     };
     let mut input = std::io::stdin().lock();
     let mut wbuf = Vec::new();
     let mut rbuf = Vec::new();
+    if protocol != PROTOCOL.to_string() {
+        let m = format!(
+            "the worker program {} speaks protocol {PROTOCOL}, the master {protocol}: it is from another build (rebuild it, or point {} at this build's)",
+            std::env::current_exe().map(|p| p.display().to_string()).unwrap_or_default(),
+            crate::probe::WORKER_ENV
+        );
+        let _ = write_frame(&mut out, &mut wbuf, &Response::Failed(WireError::Other(m)));
+        return 1;
+    }
     let mut inst = match Fmu::open(fmu).and_then(|f| f.instantiate(instance)) {
         Ok(i) => i,
         Err(e) => {

@@ -79,3 +79,38 @@ fn an_isolated_fmu_that_aborts_mid_run_fails_the_run_and_keeps_its_rows() {
     assert_eq!(csv.lines().count(), 1 + 4, "header and t = 0, 0.1, 0.2, 0.3:\n{csv}");
     assert_eq!(leftovers(tmp.path()), Vec::<String>::new());
 }
+
+#[test]
+fn ctrl_c_to_the_process_group_interrupts_an_isolated_run_cleanly() {
+    use std::os::unix::process::CommandExt;
+    let d = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(fescycle::paths::scenarios_dir().join("ch4.5.2.toml")).unwrap();
+    let sc = d.path().join("long.toml");
+    std::fs::write(&sc, text.replacen("[simulation]\n", "[simulation]\nisolation = \"process\"\n", 1).replace("stop_time = 20.0", "stop_time = 600.0")).unwrap();
+    let out = d.path().join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_fescycle"))
+        .args(["run", sc.to_str().unwrap(), "--quiet", "--no-figures", "--out", out.to_str().unwrap()])
+        .env("FES_FMU_DIR", common::fmu_dir())
+        .env("TMPDIR", tmp.path())
+        .process_group(0)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let csv = out.join("results.csv");
+    let start = std::time::Instant::now();
+    while std::fs::read_to_string(&csv).map(|t| t.lines().count()).unwrap_or(0) < 200 {
+        assert!(start.elapsed().as_secs() < 120, "no rows after 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // As a terminal's Ctrl-C: SIGINT to the master and its workers.
+    let st = Command::new("kill").args(["-INT", "--", &format!("-{}", child.id())]).status().unwrap();
+    assert!(st.success());
+    let res = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(130), "{e}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "interrupted", "{e}");
+    assert_eq!(leftovers(tmp.path()), Vec::<String>::new());
+}

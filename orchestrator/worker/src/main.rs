@@ -3,7 +3,7 @@
 //! - `fescycle-fmu-worker probe <library> <guid> <resource-uri>`: load the library, resolve
 //!   its `fmi2*` functions and instantiate it once, so that a library that crashes when
 //!   loaded kills this process, not the master ([`fmi2_import::probe`]);
-//! - `fescycle-fmu-worker serve <fmu> <instance>`: open the FMU, instantiate it and answer
+//! - `fescycle-fmu-worker serve <fmu> <instance> <protocol>`: open the FMU, instantiate it and answer
 //!   the master's calls over stdin/stdout ([`fmi2_import::remote`], `isolation = "process"`).
 //!
 //! The master finds it next to its own executable, through `FESCYCLE_FMU_WORKER`, or (the
@@ -16,11 +16,11 @@ fn main() {
     let text = |i: usize| args.get(i).map(|a| a.to_string_lossy().into_owned()).unwrap_or_default();
     let code = match (text(0).as_str(), args.len()) {
         ("probe", 4) => fmi2_import::probe::child_main(Path::new(&args[1]), &text(2), &text(3)),
-        ("serve", 3) => fmi2_import::remote::serve(Path::new(&args[1]), &text(2)),
+        ("serve", 4) => fmi2_import::remote::serve(Path::new(&args[1]), &text(2), &text(3)),
         _ => {
             eprintln!(
                 "fescycle-fmu-worker {}: the fescycle master's worker process, not meant to be run by hand\n\
-                 usage: fescycle-fmu-worker probe <library> <guid> <resource-uri>\n       fescycle-fmu-worker serve <fmu> <instance>",
+                 usage: fescycle-fmu-worker probe <library> <guid> <resource-uri>\n       fescycle-fmu-worker serve <fmu> <instance> <protocol>",
                 env!("CARGO_PKG_VERSION")
             );
             2

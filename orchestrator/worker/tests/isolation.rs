@@ -74,3 +74,15 @@ fn an_isolated_fmu_runs_as_in_process_and_its_crash_ends_the_run_with_its_rows()
     drop(p);
     assert_eq!(fmu_folders(tmp.path()), Vec::<String>::new(), "no temporary folder left");
 }
+
+#[test]
+fn a_worker_from_another_build_says_so() {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fescycle-fmu-worker"))
+        .args(["serve", "x.fmu", "p", "1"])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains(&format!("speaks protocol {}, the master 1: it is from another build", fmi2_import::remote::PROTOCOL)), "{text}");
+}
