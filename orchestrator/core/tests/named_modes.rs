@@ -59,7 +59,7 @@ fn a_name_or_an_integer_that_is_no_item_is_refused_with_the_items() {
         let s = example_with(&[("law = \"mamdani\" ", line)]);
         for monolithic in [false, true] {
             let e = System::build(&s, &opts(monolithic)).err().map(|e| e.to_string()).expect("refused");
-            assert!(e.starts_with("named.toml:57: key `parameters.controller.law`: "), "{e}");
+            assert!(e.starts_with("named.toml:59: key `parameters.controller.law`: "), "{e}");
             assert!(e.contains(shown) && e.contains("pid = 1, mamdani = 2, pattern = 3"), "{e}");
         }
     }
