@@ -7,8 +7,10 @@
 //! resource location), then exits. A child that dies by a signal, hangs (more than
 //! [`timeout`], 10 s unless `FESCYCLE_PROBE_TIMEOUT` says otherwise) or exits early is an
 //! [`Error::ProbeFailed`] naming the FMU and the signal; this process never loads the library.
-//! A library the child merely fails to load (a missing symbol, a wrong format) fails the same
-//! way here, safely, with the loader's own message.
+//! A library the loader refuses in the child (a wrong format, an unresolvable dependency) is
+//! the loader's message here, without loading it here either (a corrupted library that one
+//! loader refuses may crash another: where it is mapped differs from process to process). One
+//! that loads but lacks an `fmi2*` function is loaded here, where it fails naming the function.
 //!
 //! The child is a separate program, not `fork()`: the master may be a library in a
 //! multithreaded Python process, where forking without `exec` is unsafe, and its own
@@ -38,9 +40,12 @@ pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(10);
 
 /// Exit code of a probe child whose library loaded and instantiated.
 pub const PROBE_OK: i32 = 90;
-/// Exit code of a probe child whose library failed to load cleanly (no code of it ran, or
-/// it returned an error): safe to load here, where it fails with the same message.
+/// Exit code of a probe child whose library the loader refused; the loader's message is on
+/// the child's stdout.
 pub const PROBE_REFUSED: i32 = 91;
+/// Exit code of a probe child whose library loaded without every `fmi2*` function: loaded
+/// here, it fails naming the function.
+pub const PROBE_NO_SYMBOL: i32 = 92;
 
 const HINT: &str = "set FESCYCLE_NO_PROBE=1 to load FMU libraries without probing them";
 
@@ -105,11 +110,21 @@ pub(crate) fn before_load(fmu: &Path, library: &Path, rel: &str, guid: &str, res
         .arg(guid)
         .arg(resource_uri)
         .stdin(Stdio::null())
-        .stdout(Stdio::null())
+        .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .env(NO_PROBE_ENV, "1")
         .spawn()
         .map_err(|e| Error::Worker { fmu: fmu.to_path_buf(), message: format!("cannot start {} to probe its library: {e}", program.display()) })?;
+    // The loader's message, if it refuses the library (read apart: a library's own process
+    // may keep the pipe open).
+    let (tx, report) = std::sync::mpsc::channel();
+    if let Some(out) = child.stdout.take() {
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            let _ = std::io::Read::read_to_string(&mut std::io::Read::take(out, 4096), &mut text);
+            let _ = tx.send(text);
+        });
+    }
     let limit = timeout();
     let status = match wait_timeout(&mut child, limit) {
         Some(s) => s,
@@ -124,8 +139,17 @@ pub(crate) fn before_load(fmu: &Path, library: &Path, rel: &str, guid: &str, res
             probed.lock().unwrap_or_else(|p| p.into_inner()).insert(key);
             Ok(())
         }
-        // It failed without crashing: loading it here fails the same way, with the message.
-        Some(PROBE_REFUSED) => Ok(()),
+        Some(PROBE_REFUSED) => {
+            let reason = report.recv_timeout(Duration::from_secs(1)).unwrap_or_default();
+            let reason = reason.trim();
+            Err(Error::LoadLibrary {
+                fmu: fmu.to_path_buf(),
+                library: rel.to_string(),
+                reason: if reason.is_empty() { "the loader refused it (in the probe process)".into() } else { reason.to_string() },
+            })
+        }
+        // Loaded here it fails naming the missing function.
+        Some(PROBE_NO_SYMBOL) => Ok(()),
         _ => Err(fail(describe_exit(status))),
     }
 }
@@ -216,14 +240,24 @@ pub(crate) fn seconds(d: Duration) -> String {
 pub fn child_main(library: &Path, guid: &str, resource_uri: &str) -> i32 {
     use fmi2_spec::c::{Fmi2CallbackFunctions, FMI2_COSIMULATION, FMI2_FALSE};
     use std::ffi::{c_void, CString};
+    use std::io::Write;
+    // The report goes to the stdout the master reads; the library's own output to stderr.
+    let mut report = report_stdout();
     // SAFETY: this process exists to run the library's initialisers; if they crash, only
     // this process dies.
-    let Ok(lib) = (unsafe { libloading::Library::new(library) }) else {
-        return PROBE_REFUSED;
+    let lib = match unsafe { libloading::Library::new(library) } {
+        Ok(lib) => lib,
+        Err(e) => {
+            if let Some(r) = report.as_mut() {
+                let _ = writeln!(r, "{e}");
+                let _ = r.flush();
+            }
+            return PROBE_REFUSED;
+        }
     };
     // SAFETY: an FMI 2.0 binary by the archive's claim; a wrong signature crashes only here.
     let Ok(api) = (unsafe { Fmi2Api::resolve(&lib, library, "") }) else {
-        return PROBE_REFUSED;
+        return PROBE_NO_SYMBOL;
     };
     let log: crate::log::SharedLog = Default::default();
     let callbacks = Fmi2CallbackFunctions {
@@ -246,4 +280,25 @@ pub fn child_main(library: &Path, guid: &str, resource_uri: &str) -> i32 {
     }
     drop(lib);
     PROBE_OK
+}
+
+/// This process's stdout as a file, with fd 1 (where a library's `printf` goes) pointed at
+/// stderr.
+pub(crate) fn report_stdout() -> Option<std::fs::File> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::FromRawFd;
+        // SAFETY: plain fd calls on this process's standard descriptors.
+        unsafe {
+            let fd = libc::dup(1);
+            if fd < 0 || libc::dup2(2, 1) < 0 {
+                return None;
+            }
+            Some(std::fs::File::from_raw_fd(fd))
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
 }

@@ -4,7 +4,6 @@
 use super::{read_frame, write_frame, Request, Response, WireError, PROTOCOL};
 use crate::error::Error;
 use crate::{Fmu, FmuInstance, Slave, Status};
-use std::io::Write;
 use std::path::Path;
 
 /// `fescycle-fmu-worker serve <fmu> <instance> <protocol>`: open `fmu` (in this process: the
@@ -19,7 +18,7 @@ pub fn serve(fmu: &Path, instance: &str, protocol: &str) -> i32 {
     unsafe {
         libc::signal(libc::SIGINT, libc::SIG_IGN);
     }
-    let Some(mut out) = protocol_stdout() else {
+    let Some(mut out) = crate::probe::report_stdout().map(std::io::BufWriter::new) else {
         return 2;
     };
     let mut input = std::io::stdin().lock();
@@ -61,27 +60,6 @@ pub fn serve(fmu: &Path, instance: &str, protocol: &str) -> i32 {
     }
     drop(inst);
     0
-}
-
-/// The stdout the master reads, with this process's own stdout (fd 1, where an FMU's
-/// `printf` goes) pointed at stderr.
-fn protocol_stdout() -> Option<impl Write> {
-    #[cfg(unix)]
-    {
-        use std::os::fd::FromRawFd;
-        // SAFETY: plain fd calls on this process's standard descriptors.
-        unsafe {
-            let fd = libc::dup(1);
-            if fd < 0 || libc::dup2(2, 1) < 0 {
-                return None;
-            }
-            Some(std::io::BufWriter::new(std::fs::File::from_raw_fd(fd)))
-        }
-    }
-    #[cfg(not(unix))]
-    {
-        Some(std::io::stdout())
-    }
 }
 
 fn status_or<T>(r: crate::Result<Status>, ok: impl FnOnce(i32) -> T, err: impl FnOnce(WireError) -> T) -> T {

@@ -38,7 +38,8 @@ fn a_hundred_and_twenty_corrupted_libraries_leave_the_master_running() {
 
     let bike = fmu("fes_bike.fmu");
     let mut rng = Rng(0x2023_0023_dead_beef);
-    let (mut ran, mut crashed, mut refused) = (0, 0, 0);
+    let (mut ran, mut crashed, mut hung, mut refused) = (0, 0, 0, 0);
+    let mut signals = std::collections::BTreeMap::<String, usize>::new();
     for k in 0..CASES {
         let evil = cases.path().join(format!("evil-{k}.fmu"));
         patched(&bike, &evil, |b| corrupt(b, &mut rng));
@@ -48,8 +49,12 @@ fn a_hundred_and_twenty_corrupted_libraries_leave_the_master_running() {
             Err(e) => {
                 let msg = e.to_string();
                 assert!(msg.contains(&format!("evil-{k}.fmu")), "case {k}: the error does not name the FMU: {msg}");
-                if msg.contains("when probed in a child process") {
+                if msg.contains("did not finish loading") {
+                    hung += 1;
+                } else if msg.contains("when probed in a child process") {
                     crashed += 1;
+                    let signal = msg.split("crashed (").nth(1).and_then(|r| r.split(')').next()).unwrap_or("no signal");
+                    *signals.entry(signal.to_string()).or_insert(0) += 1;
                 } else {
                     refused += 1;
                 }
@@ -57,6 +62,6 @@ fn a_hundred_and_twenty_corrupted_libraries_leave_the_master_running() {
         }
         assert_eq!(fmu_folders(tmp.path()), Vec::<String>::new(), "case {k} left a temporary folder");
     }
-    eprintln!("{CASES} corrupted libraries: {ran} ran, {crashed} crashed or hung when probed, {refused} refused by the loader");
+    eprintln!("{CASES} corrupted libraries: {ran} ran, {crashed} crashed when probed, {hung} hung when probed, {refused} refused by the loader; signals {signals:?}");
     assert!(crashed > 0, "the corruptions should include crashing ones");
 }
