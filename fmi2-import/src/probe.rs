@@ -67,7 +67,7 @@ pub fn timeout() -> Duration {
 
 /// The worker program: [`WORKER_ENV`] if set (it must exist), else `fescycle-fmu-worker`
 /// next to the current executable or one folder up (a test binary in `target/release/deps`
-/// finds the one in `target/release`). The Python package sets [`WORKER_ENV`] to the copy it
+/// finds the one in `target/release`, one in `target/debug/deps` that one too). The Python package sets [`WORKER_ENV`] to the copy it
 /// ships. The error says where it looked and what to do.
 pub fn worker_program() -> std::result::Result<PathBuf, String> {
     if let Some(p) = std::env::var_os(WORKER_ENV).filter(|p| !p.is_empty()) {
@@ -80,7 +80,9 @@ pub fn worker_program() -> std::result::Result<PathBuf, String> {
     }
     let exe = std::env::current_exe().map_err(|e| format!("cannot find the current executable to look for {WORKER} beside it: {e}"))?;
     let dir = exe.parent().unwrap_or(Path::new("."));
-    let candidates = [Some(dir.join(WORKER)), dir.parent().map(|d| d.join(WORKER))];
+    // A test binary of another profile (target/debug/deps) may use the release build's.
+    let release = dir.parent().and_then(Path::parent).map(|t| t.join("release").join(WORKER));
+    let candidates = [Some(dir.join(WORKER)), dir.parent().map(|d| d.join(WORKER)), release];
     candidates.into_iter().flatten().find(|p| p.is_file()).ok_or_else(|| {
         format!(
             "the worker program {WORKER} is not in {} (build it with `cargo build --release -p fescycle-fmu-worker`, or set {WORKER_ENV} to its path)",
