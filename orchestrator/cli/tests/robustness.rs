@@ -112,7 +112,7 @@ fn leftover_fmu_dirs(tmp: &Path) -> Vec<String> {
         .unwrap()
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with("fescycle-fmu-"))
+        .filter(|n| n.starts_with("fescycle-"))
         .collect()
 }
 
