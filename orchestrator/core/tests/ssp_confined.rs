@@ -7,6 +7,7 @@
 
 mod common;
 
+use fescycle::TomlFile;
 use common::fmu_dir;
 use fescycle::fmi2_import::unpack::clip;
 use fescycle::scenario::Scenario;

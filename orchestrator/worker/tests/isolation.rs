@@ -4,6 +4,7 @@
 
 mod common;
 
+use fescycle::TomlFile;
 use common::*;
 use fescycle::run::{run, RunOptions};
 use fescycle::scenario::Scenario;

@@ -4,6 +4,7 @@
 
 mod common;
 
+use fescycle::TomlFile;
 use fescycle::run::{run, RunOptions};
 use fescycle::scenario::{Isolation, Scenario};
 use fescycle::system::BuildOptions;
