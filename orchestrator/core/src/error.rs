@@ -28,6 +28,28 @@ impl Location {
     }
 }
 
+/// Where each line of a text starts: the line of any byte offset by binary search, so a file
+/// with many entries is located in linear time overall, not rescanned from its start for each.
+#[derive(Clone, Debug, Default)]
+pub struct Lines {
+    /// Offsets of the bytes after each `\n`.
+    starts: Vec<usize>,
+    len: usize,
+}
+
+impl Lines {
+    pub fn new(text: &str) -> Lines {
+        let starts = text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i + 1).collect();
+        Lines { starts, len: text.len() }
+    }
+
+    /// The 1-based line of byte `offset` (past the end: the last line).
+    pub fn line_of(&self, offset: usize) -> usize {
+        let o = offset.min(self.len);
+        self.starts.partition_point(|&s| s <= o) + 1
+    }
+}
+
 impl fmt::Display for Location {
     /// `file:line: key `k`: ` (a prefix for a message); empty when nothing is known.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

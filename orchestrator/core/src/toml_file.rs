@@ -54,11 +54,19 @@ pub fn parse<R: de::DeserializeOwned, T>(text: &str, path: &Path, build: impl Fn
 pub struct Source<'a> {
     pub file: &'a Path,
     pub text: &'a str,
+    /// Where each line starts, found once (on the first location asked for), so that every
+    /// location is a binary search: naming each of 1e5 entries costs no rescans of the text.
+    lines: std::cell::OnceCell<crate::error::Lines>,
 }
 
 impl<'a> Source<'a> {
     pub fn new(file: &'a Path, text: &'a str) -> Source<'a> {
-        Source { file, text }
+        Source { file, text, lines: std::cell::OnceCell::new() }
+    }
+
+    /// The 1-based line of byte `offset`.
+    pub fn line_of(&self, offset: usize) -> usize {
+        self.lines.get_or_init(|| crate::error::Lines::new(self.text)).line_of(offset)
     }
 
     /// The text parsed into `T`; a TOML or shape error names the line and the key
@@ -69,7 +77,7 @@ impl<'a> Source<'a> {
 
     /// Where `s` was written, as `key`.
     pub fn at<T>(&self, s: &Spanned<T>, key: impl Into<String>) -> Location {
-        Location::at_offset(self.file, self.text, s.span().start, key)
+        Location { file: self.file.to_path_buf(), line: self.line_of(s.span().start), key: key.into() }
     }
 
     /// An error about the value `s`, written as `key`.
@@ -136,7 +144,7 @@ impl<'a> Source<'a> {
     /// field reads "unknown key: ...".
     pub fn toml_error(&self, e: &toml::de::Error) -> Error {
         let span = e.span().unwrap_or(0..0);
-        let at = Location::at_offset(self.file, self.text, span.start, "");
+        let at = Location { file: self.file.to_path_buf(), line: self.line_of(span.start), key: String::new() };
         let line = self.text.lines().nth(at.line.saturating_sub(1)).unwrap_or("");
         let msg = e.message();
         let mut key = self.table_at(span.start);

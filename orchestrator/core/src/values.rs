@@ -16,6 +16,25 @@ pub const MIN_STEP: f64 = 1e-6;
 /// The most communication steps one run may take (a 20 minute session at 1 ms is 1.2e6).
 pub const MAX_STEPS: f64 = 1e9;
 
+// ----- values in messages -----
+
+/// The most characters of a value a message shows ([`clip`]).
+pub const SHOWN_CHARS: usize = 60;
+
+/// `text` as a message shows a value: whole up to [`SHOWN_CHARS`] characters, else its first
+/// ones and "..." (a 10 MB value is named, not echoed).
+pub fn clip(text: &str) -> std::borrow::Cow<'_, str> {
+    clip_to(text, SHOWN_CHARS)
+}
+
+/// [`clip`] to `n` characters.
+pub fn clip_to(text: &str, n: usize) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(n) {
+        None => std::borrow::Cow::Borrowed(text),
+        Some((end, _)) => std::borrow::Cow::Owned(format!("{}...", &text[..end])),
+    }
+}
+
 // ----- instance.variable -----
 
 /// `instance.variable` as written, with where it was written.
@@ -53,7 +72,7 @@ impl std::str::FromStr for VarRef {
             Some((i, v)) if !i.is_empty() && !v.is_empty() && !v.contains('.') => {
                 Ok(VarRef { instance: i.to_string(), variable: v.to_string(), at: Location::default() })
             }
-            _ => Err(format!("\"{t}\" is not instance.variable (one dot: variable names are flat)")),
+            _ => Err(format!("\"{}\" is not instance.variable (one dot: variable names are flat)", clip(t))),
         }
     }
 }
@@ -87,7 +106,7 @@ impl ParamValue {
         if let Some(u) = unit {
             let (x, written) = quantity(v)?;
             if let Some(w) = written.filter(|w| w != u) {
-                return Err(format!("\"{}\" is in '{w}' but the parameter's unit is '{u}'", v.as_str().unwrap_or_default()));
+                return Err(format!("\"{}\" is in '{}' but the parameter's unit is '{u}'", clip(v.as_str().unwrap_or_default()), clip(&w)));
             }
             return Ok(ParamValue::Real(x, Some(u.to_string())));
         }
@@ -118,8 +137,9 @@ impl ParamValue {
             return ParamValue::Integer(k);
         }
         match t.parse::<f64>() {
-            Ok(x) => ParamValue::Real(x, None),
-            Err(_) => ParamValue::Text(t.to_string()),
+            // `1e309` stays text, so the message can name it as written
+            Ok(x) if !overflows(t) => ParamValue::Real(x, None),
+            _ => ParamValue::Text(t.to_string()),
         }
     }
 
@@ -150,9 +170,21 @@ pub fn quantity(v: &toml::Value) -> std::result::Result<(f64, Option<String>), S
     match v {
         toml::Value::Float(x) => Ok((*x, None)),
         toml::Value::Integer(k) => Ok((*k as f64, None)),
-        toml::Value::String(s) => parse_quantity(s).ok_or_else(|| format!("\"{s}\" is not a number or \"<number> <unit>\"")),
+        toml::Value::String(s) => parse_quantity(s).ok_or_else(|| format!("\"{}\" is not a number or \"<number> <unit>\"", clip(s))),
         other => Err(format!("expected a number or \"<number> <unit>\", not a {}", other.type_str())),
     }
+}
+
+/// Whether the number `text` starts with (`1e309`, `-2e400 deg`) is beyond the range of a
+/// 64-bit float (it parses to an infinity though it does not spell one).
+pub fn overflows(text: &str) -> bool {
+    let num = text.split_whitespace().next().unwrap_or("");
+    num.parse::<f64>().is_ok_and(f64::is_infinite) && !num.to_ascii_lowercase().contains("inf")
+}
+
+/// The message for a number [`overflows`] names: "1e309 is out of range of a 64-bit float".
+pub fn out_of_range(text: &str) -> String {
+    format!("{} is out of range of a 64-bit float", clip(text.split_whitespace().next().unwrap_or("")))
 }
 
 /// Split "10 deg" into (10, Some("deg")); "10" into (10, None). `None` when not a number.
@@ -189,11 +221,25 @@ impl Override {
 
 /// Set `overrides` in `parameters` in turn, each replacing an earlier value of its variable
 /// (so the last one written wins and each variable is set once).
+///
+/// Linear in the number of parameters and overrides: the last override of each variable is
+/// found through a hash map of borrowed names, and the list is rebuilt once.
 pub fn apply(parameters: &mut Vec<Override>, overrides: impl IntoIterator<Item = Override>) {
-    for o in overrides {
-        parameters.retain(|p| !p.target.is(&o.target));
-        parameters.push(o);
+    use std::collections::HashMap;
+    let overrides: Vec<Override> = overrides.into_iter().collect();
+    if overrides.is_empty() {
+        return;
     }
+    fn key(o: &Override) -> (&str, &str) {
+        (o.target.instance.as_str(), o.target.variable.as_str())
+    }
+    // each variable's last override
+    let last: HashMap<(&str, &str), usize> = overrides.iter().enumerate().map(|(j, o)| (key(o), j)).collect();
+    // what the overrides replace goes; each overridden variable keeps its last override only
+    let kept: Vec<bool> = overrides.iter().enumerate().map(|(j, o)| last[&key(o)] == j).collect();
+    parameters.retain(|p| !last.contains_key(&key(p)));
+    drop(last);
+    parameters.extend(overrides.into_iter().zip(kept).filter_map(|(o, k)| k.then_some(o)));
 }
 
 // ----- the time grid -----

@@ -186,6 +186,9 @@ fn choice<T: Copy>(src: &Source, s: &S<String>, key: &str, what: &str, options: 
 
 /// `[instances]`: name = FMU file, at least one.
 fn instances(src: &Source, raw: &S<Ordered<S<String>, S<String>>>) -> Result<Vec<InstanceDecl>> {
+    if raw.get_ref().0.len() > MAX_INSTANCES {
+        return Err(src.err(raw, "instances", too_many_instances(raw.get_ref().0.len())));
+    }
     let mut instances = Vec::new();
     for (k, v) in &raw.get_ref().0 {
         let name = k.get_ref().clone();
@@ -359,10 +362,11 @@ fn inputs(src: &Source, s: &Scenario, raw: &[S<RawInput>]) -> Result<Vec<InputDe
 /// `[record]`: the variables (each once) and the interval, a whole number of steps.
 fn record(src: &Source, s: &Scenario, r: &RawRecord) -> Result<RecordDecl> {
     let mut record = RecordDecl { variables: Vec::new(), every: 1 };
+    let mut seen = std::collections::HashSet::new();
     for (i, name) in r.variables.get_ref().iter().enumerate() {
         let key = format!("record.variables[{i}]");
         let v = var_ref(src, s, name, &key)?;
-        if record.variables.iter().any(|x| x.is(&v)) {
+        if !seen.insert((v.instance.clone(), v.variable.clone())) {
             return Err(src.err(name, key, format!("{v} is recorded twice")));
         }
         record.variables.push(v);

@@ -9,6 +9,16 @@ use std::path::{Path, PathBuf};
 /// Default communication step: 5 ms, the thesis's 200 Hz.
 pub const DEFAULT_STEP: f64 = 0.005;
 
+/// The most instances one system may have: far beyond any co-simulation of a few FMUs, and
+/// small enough that a scenario listing more is refused at once instead of instantiating them
+/// all (each FMU instance takes tens of kB).
+pub const MAX_INSTANCES: usize = 1000;
+
+/// The message for a system of `n` (more than [`MAX_INSTANCES`]) instances.
+pub fn too_many_instances(n: usize) -> String {
+    format!("{n} instances, more than the {MAX_INSTANCES} one system may have")
+}
+
 /// Master algorithm.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -194,7 +204,7 @@ impl Scenario {
         if self.instance_index(instance).is_none() {
             return Err(Error::UnknownInstance {
                 at: at.clone(),
-                instance: instance.to_string(),
+                instance: values::clip(instance).into_owned(),
                 known: self.instances.iter().map(|i| i.name.as_str()).collect::<Vec<_>>().join(", "),
             });
         }

@@ -4,9 +4,9 @@ use super::xml::{self, Component, Connector, Parameter, ParameterBinding, Parame
 use crate::error::{Error, Location, Result};
 use crate::scenario::{
     whole_nanoseconds, Algorithm, ConnectionDecl, InputDecl, InstanceDecl, Initialization, Interpolation, MetricsDecl,
-    RecordDecl, Scenario, TimeGrid, DEFAULT_STEP,
+    RecordDecl, Scenario, TimeGrid, DEFAULT_STEP, MAX_INSTANCES, too_many_instances,
 };
-use crate::values::{Override, ParamValue, VarRef};
+use crate::values::{clip, Override, ParamValue, VarRef};
 use crate::Num;
 use fmi2_import::{Causality, ModelInfo, VarType};
 use quick_xml::events::Event;
@@ -33,7 +33,7 @@ pub fn read(path: &Path) -> Result<Scenario> {
     }
     let ssd: Ssd = quick_xml::de::from_str(&text).map_err(|e| doc.error(0, &format!("not a readable SSP 1.0 SSD: {e}")))?;
     if !ssd.version.trim().starts_with("1.") {
-        return Err(doc.error(0, &format!("SSP version \"{}\" is not supported (fescycle reads SSP 1.0)", ssd.version)));
+        return Err(doc.error(0, &format!("SSP version \"{}\" is not supported (fescycle reads SSP 1.0)", clip(&ssd.version))));
     }
     let scenario_path = if extracted.is_some() { path.to_path_buf() } else { ssd_path.clone() };
     Reader { doc, base, counters: HashMap::new(), infos: HashMap::new() }.scenario(ssd, scenario_path, extracted)
@@ -121,7 +121,7 @@ impl ElementPos {
         let mut s = format!("<{}", self.qname);
         for (k, v) in &self.attrs {
             if keys.contains(&k.as_str()) {
-                s.push_str(&format!(" {k}=\"{v}\""));
+                s.push_str(&format!(" {k}=\"{}\"", clip(v)));
             }
         }
         s.push('>');
@@ -133,11 +133,15 @@ impl ElementPos {
 struct Doc {
     file: PathBuf,
     elements: Vec<ElementPos>,
+    /// The indices into `elements` of each local name's elements, in document order.
+    by_local: HashMap<String, Vec<usize>>,
 }
 
 impl Doc {
+    /// Linear in the text: lines are found by binary search, elements indexed by name.
     fn new(file: PathBuf, text: &str) -> Result<Doc> {
-        let line_of = |offset: u64| text.as_bytes()[..(offset as usize).min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
+        let lines = crate::error::Lines::new(text);
+        let line_of = |offset: u64| lines.line_of(usize::try_from(offset).unwrap_or(usize::MAX));
         let mut r = quick_xml::Reader::from_str(text);
         let mut elements = Vec::new();
         let mut open: Vec<String> = Vec::new();
@@ -177,7 +181,11 @@ impl Doc {
         if elements.is_empty() {
             return Err(malformed(&file, 1, "it has no elements"));
         }
-        Ok(Doc { file, elements })
+        let mut by_local: HashMap<String, Vec<usize>> = HashMap::new();
+        for (k, e) in elements.iter().enumerate() {
+            by_local.entry(e.local.clone()).or_default().push(k);
+        }
+        Ok(Doc { file, elements, by_local })
     }
 
     fn at(&self, k: usize) -> Location {
@@ -193,7 +201,7 @@ impl Doc {
 
     /// Index of the `n`-th (0-based) element with this local name.
     fn nth(&self, local: &str, n: usize) -> Option<usize> {
-        self.elements.iter().enumerate().filter(|(_, e)| e.local == local).nth(n).map(|(i, _)| i)
+        self.by_local.get(local).and_then(|v| v.get(n)).copied()
     }
 }
 
@@ -255,6 +263,10 @@ impl Reader {
         if components.is_empty() {
             return Err(Error::Invalid { at: sys_at, message: "the system has no components".into() });
         }
+        if components.len() > MAX_INSTANCES {
+            return Err(Error::Invalid { at: sys_at, message: too_many_instances(components.len()) });
+        }
+        let mut index: HashMap<&str, usize> = HashMap::new();
 
         // Components: instances, their connectors (checked against the FMUs), their bindings.
         let mut instances: Vec<InstanceDecl> = Vec::new();
@@ -262,12 +274,17 @@ impl Reader {
         let mut parameters = Vec::new();
         for c in components {
             let at = self.next("Component");
-            if let Some(first) = instances.iter().find(|i| i.name == c.name) {
+            if let Some(&first) = index.get(c.name.as_str()) {
                 return Err(Error::Invalid {
                     at,
-                    message: format!("a second component named '{}' (the first is on line {}); component names must be unique", c.name, first.at.line),
+                    message: format!(
+                        "a second component named '{}' (the first is on line {}); component names must be unique",
+                        clip(&c.name),
+                        instances[first].at.line
+                    ),
                 });
             }
+            index.insert(&c.name, instances.len());
             if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
                 return Err(Error::Invalid {
                     at,
@@ -334,7 +351,7 @@ impl Reader {
                 let Some(el) = el else {
                     return Err(err(format!("its {side} is a connector of the system ('{conn}'); fescycle connects component connectors only")));
                 };
-                let i = instances.iter().position(|x| &x.name == el).ok_or_else(|| {
+                let i = index.get(el.as_str()).copied().ok_or_else(|| {
                     err(format!(
                         "{side}Element '{el}' is not a component (components: {})",
                         instances.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", ")
@@ -567,15 +584,15 @@ fn parameter(p: &Parameter, prefix: &str, who: &str, at: Location) -> Result<(St
         .ok_or_else(|| err(format!("parameter '{}' of {who} does not start with the binding's prefix '{prefix}'", p.name)))?
         .to_string();
     let value = if let Some(r) = &p.real {
-        let x: f64 = r.value.trim().parse().map_err(|_| err(format!("Real value \"{}\" is not a number", r.value)))?;
+        let x: f64 = r.value.trim().parse().map_err(|_| err(format!("Real value \"{}\" is not a number", clip(&r.value))))?;
         ParamValue::Real(x, r.unit.clone().filter(|u| !u.is_empty()))
     } else if let Some(i) = &p.integer {
-        ParamValue::Integer(i.value.trim().parse().map_err(|_| err(format!("Integer value \"{}\" is not an integer", i.value)))?)
+        ParamValue::Integer(i.value.trim().parse().map_err(|_| err(format!("Integer value \"{}\" is not an integer", clip(&i.value))))?)
     } else if let Some(b) = &p.boolean {
         ParamValue::Boolean(match b.value.trim() {
             "true" | "1" => true,
             "false" | "0" => false,
-            o => return Err(err(format!("Boolean value \"{o}\" is not true, false, 1 or 0"))),
+            o => return Err(err(format!("Boolean value \"{}\" is not true, false, 1 or 0", clip(o)))),
         })
     } else if let Some(s) = &p.string {
         ParamValue::Text(s.value.clone())

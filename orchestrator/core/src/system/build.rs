@@ -8,7 +8,7 @@ use crate::linked::{linked_model_info, linked_slave};
 use crate::observe::Column;
 use crate::paths;
 use crate::scenario::{InputDecl, Scenario};
-use crate::values::{Override, ParamValue, VarRef};
+use crate::values::{clip, Override, ParamValue, VarRef};
 use fmi2_import::model_info::{causality_name, type_name};
 use crate::Num;
 use fmi2_import::{Causality, Fmu, ModelInfo, Slave, VarInfo, VarType, Variability};
@@ -22,6 +22,11 @@ impl System {
     /// anything is instantiated; the errors name the scenario file, line and key.
     pub fn build(scenario: &Scenario, opts: &BuildOptions) -> Result<System> {
         let models = Models::resolve(scenario, opts)?;
+        // every parameter's variable, before the scenario is copied: the first unknown one of
+        // a million is named at once
+        for p in &scenario.parameters {
+            models.find(scenario, &p.target)?;
+        }
         let scenario = if opts.metrics { models.with_metric_variables(scenario) } else { scenario.clone() };
         let plan = Plan::resolve(&scenario, &models)?;
         let slaves = models.instantiate(&scenario)?;
@@ -110,16 +115,21 @@ impl Models {
 
     /// `instance.variable` resolved: the instance's index and the variable.
     fn var(&self, scenario: &Scenario, r: &VarRef) -> Result<(usize, VarInfo)> {
+        self.find(scenario, r).map(|(i, v)| (i, v.clone()))
+    }
+
+    /// [`Models::var`], borrowed.
+    fn find<'a>(&'a self, scenario: &Scenario, r: &VarRef) -> Result<(usize, &'a VarInfo)> {
         let i = scenario.instance_index(&r.instance).expect("instance names were checked when parsing");
         let info = &self.infos[i];
         let v = info.find(&r.variable).ok_or_else(|| Error::UnknownVariable {
             at: r.at.clone(),
             instance: r.instance.clone(),
-            variable: r.variable.clone(),
+            variable: clip(&r.variable).into_owned(),
             model: info.model_identifier.clone(),
             hint: info.hint(&r.variable),
         })?;
-        Ok((i, v.clone()))
+        Ok((i, v))
     }
 
     // ----- 2. instantiate -----
@@ -287,11 +297,15 @@ impl Plan {
                     ParamValue::Real(x, Some(u)) => convert(info, &v, *x, u, p)?,
                     ParamValue::Integer(k) => *k as f64,
                     ParamValue::Text(s) => match crate::values::parse_quantity(s) {
+                        Some((x, _)) if !x.is_finite() && crate::values::overflows(s) => {
+                            return Err(bad(crate::values::out_of_range(s)));
+                        }
                         Some((x, None)) => x,
                         Some((x, Some(u))) => convert(info, &v, x, &u, p)?,
                         None => {
                             return Err(bad(format!(
-                                "\"{s}\" is not a number or \"<number> <unit>\" (accepted units: {})",
+                                "\"{}\" is not a number or \"<number> <unit>\" (accepted units: {})",
+                                clip(s),
                                 info.accepted_units(&v)
                             )))
                         }
@@ -309,7 +323,7 @@ impl Plan {
                 pp.real.1.push(x);
             }
             (VarType::Integer, ParamValue::Text(name)) if !v.items.is_empty() => {
-                let k = v.item(name).ok_or_else(|| bad(format!("\"{name}\" is not an item of its enumeration ({})", items_text(&v))))?;
+                let k = v.item(name).ok_or_else(|| bad(format!("\"{}\" is not an item of its enumeration ({})", clip(name), items_text(&v))))?;
                 pp.int.0.push(v.vr);
                 pp.int.1.push(k);
             }
@@ -750,10 +764,10 @@ fn items_text(v: &VarInfo) -> String {
 fn show(v: &ParamValue) -> String {
     match v {
         ParamValue::Real(x, None) => format!("{x:?}"),
-        ParamValue::Real(x, Some(u)) => format!("\"{x} {u}\""),
+        ParamValue::Real(x, Some(u)) => format!("\"{x} {}\"", clip(u)),
         ParamValue::Integer(k) => k.to_string(),
         ParamValue::Boolean(b) => b.to_string(),
-        ParamValue::Text(s) => format!("\"{s}\""),
+        ParamValue::Text(s) => format!("\"{}\"", clip(s)),
     }
 }
 
@@ -761,7 +775,7 @@ fn convert(info: &ModelInfo, v: &VarInfo, x: f64, unit: &str, p: &Override) -> R
     info.to_declared_unit(v, x, unit).map_err(|e| Error::BadUnit {
         at: p.at.clone(),
         variable: p.target.to_string(),
-        unit: unit.to_string(),
+        unit: clip(unit).into_owned(),
         declared: v.unit.clone(),
         accepted: e.accepted,
     })
