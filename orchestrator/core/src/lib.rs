@@ -4,6 +4,7 @@
 //! checks there is no cycle):
 //! - [`error`]: the one error type, every message naming file, line, key, instance, value;
 //! - [`paths`]: where FMUs and the shipped scenarios are found (flag, environment, workspace);
+//! - [`lock`]: one writer per output folder (a lock file the operating system releases);
 //! - [`progress`]: how long work reports its progress;
 //! - [`toml_file`]: TOML files people write: where each value was written (file, line, table
 //!   and key), ordered tables, the keys a file's shape accepts;
@@ -34,6 +35,7 @@
 
 pub mod error;
 pub mod linked;
+pub mod lock;
 pub mod metrics;
 pub mod observe;
 pub mod paths;

@@ -26,8 +26,21 @@ pub fn fmu_dir(explicit: Option<&Path>) -> PathBuf {
     workspace_root().join("target").join("fmu")
 }
 
+/// The directory a file's relative names resolve against: its parent, `.` for a bare file
+/// name (`sc.toml`, whose parent is the empty path); `None` for a scenario built in code.
+pub fn dir_of(file: &Path) -> Option<&Path> {
+    if file.as_os_str().is_empty() {
+        return None;
+    }
+    match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => Some(d),
+        _ => Some(Path::new(".")),
+    }
+}
+
 /// The file an `[instances]` entry names: an absolute path as is; a relative one next to the
-/// scenario file when it exists there, else in `fmu_dir`.
+/// scenario file when it exists there (`sc.toml` given as a bare name: in the current
+/// directory), else in `fmu_dir`.
 pub fn resolve_fmu(name: &str, scenario_file: &Path, fmu_dir: &Path, at: &Location) -> Result<PathBuf> {
     let p = Path::new(name);
     let mut searched = Vec::new();
@@ -37,7 +50,7 @@ pub fn resolve_fmu(name: &str, scenario_file: &Path, fmu_dir: &Path, at: &Locati
         }
         searched.push(p.to_path_buf());
     } else {
-        if let Some(dir) = scenario_file.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if let Some(dir) = dir_of(scenario_file) {
             let c = dir.join(p);
             if c.is_file() {
                 return Ok(c);

@@ -2,6 +2,7 @@
 //! write the JSON summary (also when the run fails or is interrupted).
 
 use crate::error::{Error, Result};
+use crate::lock::OutputLock;
 use crate::metrics::{Metrics, Roles};
 use crate::observe::{LastSample, Observer};
 use crate::progress::Progress;
@@ -26,6 +27,9 @@ pub struct RunOutput {
     pub csv: PathBuf,
     pub summary_file: PathBuf,
     pub summary: Summary,
+    /// The output folder's lock, still held: a caller that reads the files back keeps it until
+    /// it has (another run into the folder is refused meanwhile).
+    pub lock: OutputLock,
 }
 
 /// The simulated time a run has reached, as progress shows it.
@@ -37,7 +41,8 @@ impl std::fmt::Display for SimTime {
     }
 }
 
-/// Build and run `scenario`, writing `<out_dir>/results.csv` and `<out_dir>/summary.json`.
+/// Build and run `scenario`, writing `<out_dir>/results.csv` and `<out_dir>/summary.json`,
+/// holding the folder's lock ([`OutputLock`]) while it writes.
 ///
 /// On failure or interruption the CSV keeps every row recorded and the summary says what
 /// happened; the error is returned after both are written. A build error (bad scenario,
@@ -54,8 +59,22 @@ pub fn run_system(
     stop: Option<&AtomicBool>,
     progress: &dyn Progress,
 ) -> Result<RunOutput> {
+    // One writer per folder: a second run into it is refused before anything is written.
+    let lock = OutputLock::acquire(&opts.out_dir)?;
+    run_system_locked(system, opts, lock, stop, progress)
+}
+
+/// [`run_system`] with the output folder's lock already taken (by a caller that prepares the
+/// folder first); `lock` must hold `opts.out_dir`.
+pub fn run_system_locked(
+    system: &mut System,
+    opts: &RunOptions,
+    lock: OutputLock,
+    stop: Option<&AtomicBool>,
+    progress: &dyn Progress,
+) -> Result<RunOutput> {
+    debug_assert_eq!(lock.dir(), opts.out_dir.as_path());
     let scenario = &system.scenario().clone();
-    std::fs::create_dir_all(&opts.out_dir).map_err(|e| Error::io(&opts.out_dir, "create the output directory", e))?;
     let csv_path = opts.out_dir.join("results.csv");
     let summary_path = opts.out_dir.join("summary.json");
     // Flush about every 0.5 s of simulated time.
@@ -106,7 +125,7 @@ pub fn run_system(
     summary.metrics = metrics.results();
     summary.write(&summary_path)?;
     result?;
-    Ok(RunOutput { csv: csv_path, summary_file: summary_path, summary })
+    Ok(RunOutput { csv: csv_path, summary_file: summary_path, summary, lock })
 }
 
 /// The default output directory of a scenario: `results/<file stem>`.

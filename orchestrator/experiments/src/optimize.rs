@@ -166,7 +166,8 @@ pub fn optimize(
     };
     let started = Instant::now();
     let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, "create the output directory", e))?;
+    // one writer per output folder (created): a second sweep or optimisation into it is refused
+    let _lock = fescycle::lock::OutputLock::acquire(out)?;
     let ckpt = out.join("checkpoint.bin");
     let evals_path = out.join("evaluations.csv");
     let header = eval_header(exp, spec);

@@ -259,7 +259,8 @@ pub fn run_sweep(
         return Err(Error::Tool { what: "sweep", message: "not a sweep experiment".into() });
     };
     let started = Instant::now();
-    std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, "create the output directory", e))?;
+    // one writer per output folder (created): a second sweep or optimisation into it is refused
+    let _lock = fescycle::lock::OutputLock::acquire(&opts.out)?;
     let _ = std::fs::copy(&exp.path, opts.out.join("experiment.toml"));
     let table = opts.out.join("sweep.csv");
     let header = header(exp, spec);

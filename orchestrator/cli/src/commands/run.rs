@@ -2,7 +2,7 @@
 
 use crate::figures::{draw_run, FigureOptions};
 use fescycle::paths;
-use fescycle::run::{default_out_dir, run_system, RunOptions};
+use fescycle::run::{default_out_dir, run_system_locked, RunOptions};
 use fescycle::scenario::{Algorithm, Scenario};
 use fescycle::system::{BuildOptions, System};
 use fescycle::{Error, Result};
@@ -53,6 +53,8 @@ pub fn run(args: RunArgs) -> Result<()> {
     let out_dir = out.unwrap_or_else(|| default_out_dir(&scenario.path));
     let stop = crate::signals::stop_flag();
     let mut system = System::build(&scenario, &build)?;
+    // the folder held before its old figures go: a run already writing there keeps them
+    let lock = fescycle::lock::OutputLock::acquire(&out_dir)?;
     remove_old_figures(&out_dir)?;
     let opts = RunOptions { out_dir, build };
     if !quiet {
@@ -66,7 +68,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     let progress = crate::progress::or_quiet(quiet, || crate::progress::Bar::steps(&scenario.name));
-    let r = run_system(&mut system, &opts, Some(&stop), &*progress);
+    let r = run_system_locked(&mut system, &opts, lock, Some(&stop), &*progress);
     match &r {
         Ok(out) => {
             let s = &out.summary;
