@@ -256,3 +256,44 @@ pub fn evaluate_streamed<T: Sync, R: Send>(
         }
     });
 }
+
+/// [`evaluate_streamed`] over items an iterator yields as the workers take them (a sets file
+/// read row by row), so that only the items being evaluated and the results not yet handed on
+/// are held: memory does not grow with the number of items. `done` gets each item back with
+/// its result, in finishing order. Once `stop` is set no further item starts.
+pub fn evaluate_stream<T: Send, R: Send>(
+    pool: &rayon::ThreadPool,
+    items: impl Iterator<Item = T> + Send,
+    stop: Option<&AtomicBool>,
+    eval: impl Fn(&mut Worker, &T) -> R + Sync,
+    mut done: impl FnMut(T, R),
+) {
+    use rayon::iter::{ParallelBridge, ParallelIterator};
+    use std::sync::atomic::Ordering;
+    // results wait here for the writer: at most a few per worker
+    let (tx, rx) = std::sync::mpsc::sync_channel::<(T, R)>(2 * pool.current_num_threads().max(1));
+    let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
+    // an iterator that ends once stop is set, so the workers ask for no further item
+    let items = items.take_while(|_| !stopped());
+    std::thread::scope(|s| {
+        let eval = &eval;
+        s.spawn(move || {
+            pool.install(|| {
+                items.par_bridge().for_each_init(
+                    || (Worker::default(), tx.clone()),
+                    |(worker, tx), item| {
+                        if stopped() {
+                            return;
+                        }
+                        let r = eval(worker, &item);
+                        let _ = tx.send((item, r));
+                    },
+                )
+            });
+            drop(tx);
+        });
+        for (item, r) in rx {
+            done(item, r);
+        }
+    });
+}

@@ -1,6 +1,7 @@
 //! `fescycle batch SCENARIO --params sets.csv --out results.csv`: one run of the scenario per
 //! set of parameter values, in parallel, streamed and resumable
-//! ([`fescycle_experiments::batch`]).
+//! ([`fescycle_experiments::batch`]). It exits non-zero when a set failed, unless
+//! `--allow-failures`.
 
 use fescycle::{paths, Error, Result};
 use fescycle_experiments::batch::{run_batch, BatchOptions};
@@ -19,6 +20,10 @@ pub struct Args {
     /// metric. A rerun with the same file runs only the sets not in it yet.
     #[arg(long, value_name = "RESULTS.csv")]
     pub out: PathBuf,
+    /// Exit 0 even when some sets failed (their status says why). Without it `fescycle
+    /// batch` exits non-zero when any set of this run failed, so a script notices.
+    #[arg(long)]
+    pub allow_failures: bool,
     #[command(flatten)]
     pub workers: super::experiment_args::WorkerArgs,
     /// No progress bar and no messages.
@@ -40,6 +45,17 @@ pub fn main(args: Args) -> Result<()> {
     println!("{}", args.out.display());
     if s.interrupted {
         return Err(Error::Interrupted { time: 0.0 });
+    }
+    if s.failed > 0 && !args.allow_failures {
+        return Err(Error::Tool {
+            what: "batch",
+            message: format!(
+                "{} of the {} sets run failed (their status in {} says why); --allow-failures exits 0 all the same",
+                s.failed,
+                s.ran,
+                args.out.display()
+            ),
+        });
     }
     Ok(())
 }

@@ -21,6 +21,32 @@ pub fn value_cell(v: &ParamValue) -> String {
     }
 }
 
+/// The characters that make a spreadsheet read a cell as a formula (`=`, `+`, `-`, `@`, tab,
+/// carriage return), and the apostrophe that [`guard_cell`] prefixes.
+const FORMULA_START: [char; 7] = ['=', '+', '-', '@', '\t', '\r', '\''];
+
+/// A cell of text a person or a program wrote (a set's id, a value as written, an error
+/// message) as a CSV table holds it: text starting with `= + - @`, a tab or a carriage return
+/// (or an apostrophe) gets an apostrophe prefixed, so a spreadsheet that opens the table
+/// shows it as text instead of evaluating it (`=cmd|'/c calc'!A1`); numbers (`-0.5`) stay as
+/// they are. [`unguard_cell`] reads it back.
+pub fn guard_cell(text: &str) -> std::borrow::Cow<'_, str> {
+    let risky = text.starts_with(FORMULA_START) && !text.trim().parse::<f64>().is_ok_and(f64::is_finite);
+    if risky {
+        std::borrow::Cow::Owned(format!("'{text}"))
+    } else {
+        std::borrow::Cow::Borrowed(text)
+    }
+}
+
+/// The text a [`guard_cell`] cell was made from.
+pub fn unguard_cell(cell: &str) -> &str {
+    match cell.strip_prefix('\'') {
+        Some(rest) if rest.starts_with(FORMULA_START) => rest,
+        _ => cell,
+    }
+}
+
 /// Shortest round-trip text of a number ("" for NaN).
 pub fn number_cell(x: f64) -> String {
     if x.is_nan() {
