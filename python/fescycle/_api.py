@@ -111,7 +111,9 @@ def run(
     a string with a unit (``"120 deg"``), a bool, or text for a String parameter.
 
     ``out_dir`` keeps ``results.csv`` and ``summary.json`` there; without it they are
-    written to a temporary folder that is removed after reading. A failed run raises
+    written to a temporary folder that is removed after reading. One run writes into a folder
+    at a time: a run into an ``out_dir`` another run (a thread, a process) is writing or
+    reading back raises :class:`FescycleError` naming the folder. A failed run raises
     :class:`FescycleError` naming the instance and the FMU's log (with ``out_dir``, the rows
     up to the failure stay on disk).
 
@@ -125,9 +127,14 @@ def run(
     keep = out_dir is not None
     out = Path(out_dir) if out_dir is not None else Path(tempfile.mkdtemp(prefix="fescycle-run-"))
     try:
-        text = _native.run(os.fspath(scenario), _names(overrides), os.fspath(out), stop_time, _opt(fmu_dir))
-        summary = cast(Summary, json.loads(text))
-        data = pd.read_csv(out / "results.csv")
+        # The folder stays locked until its files are read: a concurrent run into the same
+        # out_dir raises FescycleError instead of overwriting the table being read.
+        text, lock = _native.run(os.fspath(scenario), _names(overrides), os.fspath(out), stop_time, _opt(fmu_dir))
+        try:
+            summary = cast(Summary, json.loads(text))
+            data = pd.read_csv(out / "results.csv")
+        finally:
+            lock.release()
         return Run(data, summary)
     finally:
         if not keep:
@@ -193,6 +200,10 @@ def batch(
             if relabel is not None and out is not None and out_file.is_file():
                 relabel.rewrite(out_file)
         table = pd.read_csv(out_file, dtype={"id": str, "status": str}, keep_default_na=False, na_values=[""])
+        # Text cells starting with = + - @ were written with an apostrophe (for spreadsheets).
+        for c in table.columns:
+            if table[c].dtype == object or pd.api.types.is_string_dtype(table[c]):
+                table[c] = table[c].map(_unguard)
         # The file holds the rows as they finished; the table is in the order of the sets.
         given = pd.read_csv(params_file, dtype=str, keep_default_na=False)
         ids = list(given["id"]) if "id" in given.columns else [str(k + 1) for k in range(len(given))]
@@ -203,6 +214,13 @@ def batch(
     finally:
         _progress.close(bar)
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _unguard(v: Any) -> Any:
+    """A CSV cell's text as given: ``'=x`` (guarded for spreadsheets) is ``=x``."""
+    if isinstance(v, str) and v[:1] == "'" and v[1:2] in ("=", "+", "-", "@", "\t", "\r", "'") and v[1:2]:
+        return v[1:]
+    return v
 
 
 def _plain(v: Any) -> Any:

@@ -21,6 +21,7 @@ __all__ = [
     "non_dominated",
     "shipped",
     "scenario_values",
+    "OutputLock",
     "SweepPlan",
     "Problem",
     "VecEnv",
@@ -38,14 +39,21 @@ class FescycleError(Exception):
     """A bad scenario, experiment or parameter set, a missing FMU, a failed FMU call; the
     message names the file, variable or value."""
 
+@final
+class OutputLock:
+    """An output folder held by a run until ``release()``."""
+
+    def release(self) -> None: ...
+
 def run(
     scenario: str,
     overrides: dict[str, _Value],
     out_dir: _Path,
     stop_time: Optional[float] = None,
     fmu_dir: Optional[_Path] = None,
-) -> str:
-    """Build and run; writes results.csv and summary.json in out_dir; returns the summary JSON."""
+) -> tuple[str, OutputLock]:
+    """Build and run; writes results.csv and summary.json in out_dir; returns the summary JSON
+    and the folder's lock, still held."""
 
 def validate(
     scenario: str, overrides: dict[str, _Value], stop_time: Optional[float] = None, fmu_dir: Optional[_Path] = None

@@ -229,11 +229,22 @@ class _Core:
             cols.append(x)
         return np.stack(cols, axis=1).astype(self.dtype)
 
+    def close(self) -> None:
+        """Free the systems (their FMU instances); the environment refuses steps and resets after."""
+        self.native = None
+
+    def live(self):
+        """The native systems; a closed environment raises."""
+        if self.native is None:
+            raise _native.FescycleError("the environment is closed: step() and reset() need a new one")
+        return self.native
+
     def reset(self, i, rng: np.random.Generator, options: Optional[dict]):
         """Reset systems ``i`` (an index or a sorted list of them; all with None) in one
         parallel call. ``options``: ``subject`` (one subject for the reset systems) or
         ``subjects`` (one per system, with ``i`` None); otherwise drawn (``randomize``) or the
         fixed subject."""
+        native = self.live()
         idx = list(range(self.n)) if i is None else ([int(i)] if isinstance(i, (int, np.integer)) else [int(k) for k in i])
         options = options or {}
         if "subjects" in options:
@@ -251,7 +262,7 @@ class _Core:
                 subj = dict(self.subject)
             self.subjects[k] = subj
         overrides = [subject_overrides(self.subjects[k], self.strength) for k in idx]
-        self.raw[idx] = np.asarray(self.native.reset(idx, overrides)).reshape(len(idx), -1)
+        self.raw[idx] = np.asarray(native.reset(idx, overrides)).reshape(len(idx), -1)
         self.stalled[idx] = 0
         self.t[idx] = 0
 
@@ -270,10 +281,11 @@ class _Core:
         return a
 
     def step(self, actions: np.ndarray, active: Optional[np.ndarray] = None):
+        native = self.live()
         a = self.clip(actions)
         before = self.raw[:, [self.src_index["muscle_right.vs_fitness"], self.src_index["muscle_left.vs_fitness"]]].sum(axis=1)
         sent = np.hstack([a, (a[:, :2] > 0).astype(np.float64)])  # phases: 1 (push) while pulsing
-        obs, done = self.native.step(sent.ravel().tolist(), None if active is None else [bool(x) for x in active])
+        obs, done = native.step(sent.ravel().tolist(), None if active is None else [bool(x) for x in active])
         self.raw = np.asarray(obs).reshape(self.n, -1)
         after = self.raw[:, [self.src_index["muscle_right.vs_fitness"], self.src_index["muscle_left.vs_fitness"]]].sum(axis=1)
         cadence = self.raw[:, self.src_index["bike.crank_speed"]] / RPM
@@ -337,6 +349,11 @@ class FesCyclingEnv(gym.Env):
         obs = self._core.features(self._core.raw)[0]
         return obs, float(r[0]), bool(term[0]), bool(trunc[0]), {"cadence_error_rpm": float(e[0]), "stimulation": float(stim[0])}
 
+    def close(self):
+        """Free the system; ``step()`` and ``reset()`` raise :class:`FescycleError` after."""
+        self._core.close()
+        super().close()
+
 
 class FesCyclingVectorEnv(gym.vector.VectorEnv):
     """N FES-cycling systems stepped together in Rust (in parallel across ``jobs`` threads,
@@ -376,6 +393,10 @@ class FesCyclingVectorEnv(gym.vector.VectorEnv):
         trunc[self._ended] = False
         self._ended = term | trunc
         return self._core.features(self._core.raw), r, term, trunc, {"cadence_error_rpm": e, "stimulation": stim}
+
+    def close_extras(self, **kwargs):
+        """Free the systems (``close()``); ``step()`` and ``reset()`` raise :class:`FescycleError` after."""
+        self._core.close()
 
 
 gym.register(id="fescycle/FesCycling-v0", entry_point="fescycle.gym:FesCyclingEnv")

@@ -27,8 +27,53 @@ struct Slot {
     broken: Option<String>,
 }
 
-/// The most systems one environment holds (each takes about 0.4 MB: 10000 about 4 GB).
+/// The most systems one environment holds (each takes about 0.42 MB: 10000 about 4.2 GB).
 const MAX_SYSTEMS: i64 = 10_000;
+
+/// The memory one ch4.5.2 system takes in this process (its four FMU instances, buffers and
+/// recorded row): about 420 kB, measured as the growth of the resident set over 1000 systems
+/// reset and stepped; rounded up here (README, "Learning stimulation control").
+const BYTES_PER_SYSTEM: u64 = 512 * 1024;
+
+/// What this process can still allocate, when the system says (Linux): the address-space
+/// limit (`ulimit -v`) less the address space already mapped, and the memory available
+/// (`MemAvailable` of `/proc/meminfo`), the smaller of the two.
+fn memory_headroom() -> Option<u64> {
+    let kb = |text: &str, key: &str| -> Option<u64> {
+        let line = text.lines().find(|l| l.starts_with(key))?;
+        line[key.len()..].split_whitespace().next()?.parse::<u64>().ok().map(|k| k * 1024)
+    };
+    let available = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| kb(&t, "MemAvailable:"));
+    let mut limit = libc::rlimit { rlim_cur: 0, rlim_max: 0 };
+    // SAFETY: getrlimit writes the struct it is given.
+    let address_space = if unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut limit) } == 0 && limit.rlim_cur != libc::RLIM_INFINITY {
+        let mapped = std::fs::read_to_string("/proc/self/status").ok().and_then(|t| kb(&t, "VmSize:")).unwrap_or(0);
+        Some((limit.rlim_cur as u64).saturating_sub(mapped))
+    } else {
+        None
+    };
+    match (available, address_space) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    }
+}
+
+/// An error unless `n` systems fit in what this process can still allocate: refused before
+/// any is built, so an environment too big for the machine is an exception, not an abort
+/// ("memory allocation failed") half-way through building.
+fn check_memory(n: usize, headroom: Option<u64>) -> PyResult<()> {
+    let need = n as u64 * BYTES_PER_SYSTEM;
+    match headroom {
+        Some(h) if need > h => Err(err(format!(
+            "n = {n} systems need about {} MB (about {} kB each) but this process can allocate only about {} MB more \
+             (the memory available, or its address-space limit); use fewer systems",
+            need >> 20,
+            BYTES_PER_SYSTEM >> 10,
+            h >> 20
+        ))),
+        _ => Ok(()),
+    }
+}
 
 /// N systems of one scenario, stepped together.
 #[pyclass(module = "fescycle._native")]
@@ -101,7 +146,7 @@ impl VecEnv {
         fmu_dir: Option<PathBuf>,
     ) -> PyResult<VecEnv> {
         if !(1..=MAX_SYSTEMS).contains(&n) {
-            return Err(err(format!("n = {n} systems: give 1 to {MAX_SYSTEMS} (each takes about 0.4 MB)")));
+            return Err(err(format!("n = {n} systems: give 1 to {MAX_SYSTEMS} (each takes about 0.42 MB)")));
         }
         let n = n as usize;
         if observations.is_empty() {
@@ -137,6 +182,7 @@ impl VecEnv {
                 s.record.variables.push(r);
             }
         }
+        check_memory(n, memory_headroom())?;
         let build = build_options(fmu_dir);
         let pool = fescycle_experiments::pool(jobs).map_err(err)?;
         let built: Vec<fescycle::Result<System>> = py.detach(|| pool.install(|| (0..n).into_par_iter().map(|_| System::build(&s, &build)).collect()));

@@ -23,7 +23,7 @@ use fescycle::paths;
 use fescycle::progress::Progress;
 use fescycle::run::{run_system, RunOptions};
 use fescycle::scenario::Scenario;
-use fescycle::values::{Override, ParamValue};
+use fescycle::values::{clip, clip_to, Override, ParamValue};
 use fescycle::system::{BuildOptions, System};
 use fescycle_experiments::batch::{self, BatchOptions};
 use fescycle_experiments::eval::{Evaluator, Outcome, Worker};
@@ -155,7 +155,7 @@ fn param_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
     if v.is_instance_of::<PyInt>() {
         return match v.extract::<i64>() {
             Ok(k) => Ok(ParamValue::Integer(k)),
-            Err(_) => Err(err(format!("override {name} = {v}: the integer does not fit in 64 bits"))),
+            Err(_) => Err(err(format!("override {} = {}: the integer does not fit in 64 bits", clip(name), clip(&v.to_string())))),
         };
     }
     if v.is_instance_of::<PyFloat>() {
@@ -170,9 +170,25 @@ fn param_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
         return Ok(ParamValue::Real(x, None));
     }
     Err(PyTypeError::new_err(format!(
-        "override {name}: a value must be a number, a bool or a string such as \"35 rpm\", not {}",
+        "override {}: a value must be a number, a bool or a string such as \"35 rpm\", not {}",
+        clip(name),
         v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "this type".into())
     )))
+}
+
+/// A `jobs` argument: None (every core) or 1 to [`fescycle_experiments::MAX_JOBS`] worker
+/// threads; anything else (`-1`, `2**70`, `"2"`) is a [`FescycleError`] naming it.
+fn jobs_arg(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let max = fescycle_experiments::MAX_JOBS;
+    let Some(j) = jobs.filter(|j| !j.is_none()) else { return Ok(None) };
+    let bad = || err(format!("jobs = {}: give 1 to {max} worker threads, or None for every core", clip(&j.to_string())));
+    if j.is_instance_of::<PyBool>() || !j.is_instance_of::<PyInt>() {
+        return Err(bad());
+    }
+    match j.extract::<i64>() {
+        Ok(k) if (1..=max as i64).contains(&k) => Ok(Some(k as usize)),
+        _ => Err(bad()),
+    }
 }
 
 /// The FMU directory: the argument, else `$FES_FMU_DIR` (which the Python package sets to its
@@ -190,11 +206,11 @@ fn load_scenario(scenario: &str) -> fescycle::Result<Scenario> {
 /// `overrides` (`instance.variable` -> value) read and resolved against `scenario` as
 /// overrides ([`Scenario::override_of`]); `origin` names them in messages (`<overrides>`).
 fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &str) -> PyResult<Vec<Override>> {
-    let mut settings = Vec::new();
+    let mut settings = Vec::with_capacity(overrides.len());
     for (k, v) in overrides.iter() {
         let name: String = k.extract().map_err(|_| PyTypeError::new_err("override names must be strings \"instance.variable\""))?;
         let value = param_value(&name, &v)?;
-        let at = fescycle::Location { file: PathBuf::from(origin), line: 0, key: name.clone() };
+        let at = fescycle::Location { file: PathBuf::from(origin), line: 0, key: clip_to(&name, 200).into_owned() };
         settings.push(scenario.override_of(&name, value, at).map_err(err)?);
     }
     Ok(settings)
@@ -204,16 +220,31 @@ fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &st
 fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>) -> PyResult<Scenario> {
     let mut s = load_scenario(scenario).map_err(err)?;
     let settings = settings_from(&s, overrides, "<overrides>")?;
-    s.apply(&settings);
+    fescycle::values::apply(&mut s.parameters, settings); // moved in, not copied
     if let Some(t) = stop_time {
         s.set_stop_time(t).map_err(err)?;
     }
     Ok(s)
 }
 
+/// An output folder's lock ([`fescycle::lock::OutputLock`]) handed to Python: held until
+/// `release()` (or until it is garbage collected), so `fescycle.run` reads `results.csv` back
+/// before another run may write there.
+#[pyclass(module = "fescycle._native")]
+struct OutputLock(Mutex<Option<fescycle::lock::OutputLock>>);
+
+#[pymethods]
+impl OutputLock {
+    /// Release the folder (idempotent).
+    fn release(&self) {
+        self.0.lock().unwrap_or_else(|p| p.into_inner()).take();
+    }
+}
+
 /// Build and run `scenario` with `overrides`, writing `<out_dir>/results.csv` and
-/// `<out_dir>/summary.json`; returns the summary as JSON text. A failed or interrupted run
-/// still writes both, then raises.
+/// `<out_dir>/summary.json`; returns the summary as JSON text and the folder's lock, still
+/// held (release it once the files are read). A failed or interrupted run still writes both,
+/// then raises (the lock released). A second run into a folder whose lock is held raises.
 #[pyfunction]
 #[pyo3(signature = (scenario, overrides, out_dir, stop_time=None, fmu_dir=None))]
 fn run(
@@ -223,7 +254,7 @@ fn run(
     out_dir: PathBuf,
     stop_time: Option<f64>,
     fmu_dir: Option<PathBuf>,
-) -> PyResult<String> {
+) -> PyResult<(String, OutputLock)> {
     let s = scenario_with(scenario, overrides, stop_time)?;
     let build = build_options(fmu_dir);
     let r = interruptible(py, |stop| {
@@ -232,7 +263,8 @@ fn run(
         run_system(&mut system, &opts, Some(stop), &())
     })?;
     let out = r.map_err(err)?;
-    serde_json::to_string(&out.summary).map_err(err)
+    let text = serde_json::to_string(&out.summary).map_err(err)?;
+    Ok((text, OutputLock(Mutex::new(Some(out.lock)))))
 }
 
 /// Check a scenario with overrides against the models (build only, nothing run).
@@ -254,10 +286,11 @@ fn run_batch(
     scenario: &str,
     params: PathBuf,
     out: PathBuf,
-    jobs: Option<usize>,
+    jobs: Option<Bound<'_, PyAny>>,
     fmu_dir: Option<PathBuf>,
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<(usize, usize, usize, usize, f64)> {
+    let jobs = jobs_arg(jobs.as_ref())?;
     let s = load_scenario(scenario).map_err(err)?;
     let opts = BatchOptions { params, out, jobs, build: build_options(fmu_dir) };
     let counter = Counter::default();
@@ -276,10 +309,11 @@ fn optimize_local(
     py: Python<'_>,
     experiment: &str,
     out: PathBuf,
-    jobs: Option<usize>,
+    jobs: Option<Bound<'_, PyAny>>,
     generations: Option<usize>,
     fmu_dir: Option<PathBuf>,
 ) -> PyResult<(usize, usize, f64, Option<f64>)> {
+    let jobs = jobs_arg(jobs.as_ref())?;
     let exp = load_experiment(experiment)?;
     let opts = OptimizeOptions { out, jobs, build: build_options(fmu_dir), resume: false, generations, stop_after: None };
     let r = interruptible(py, |stop| optimize::optimize(&exp, &opts, Some(stop), &()))?.map_err(err)?;
@@ -294,7 +328,8 @@ fn optimize_local(
 /// (points, ran, failed, wall_time_s).
 #[pyfunction]
 #[pyo3(signature = (experiment, out, jobs=None, fmu_dir=None))]
-fn sweep_local(py: Python<'_>, experiment: &str, out: PathBuf, jobs: Option<usize>, fmu_dir: Option<PathBuf>) -> PyResult<(usize, usize, usize, f64)> {
+fn sweep_local(py: Python<'_>, experiment: &str, out: PathBuf, jobs: Option<Bound<'_, PyAny>>, fmu_dir: Option<PathBuf>) -> PyResult<(usize, usize, usize, f64)> {
+    let jobs = jobs_arg(jobs.as_ref())?;
     let exp = load_experiment(experiment)?;
     let opts = sweep::SweepOptions { out, jobs, build: build_options(fmu_dir), keep_runs: false };
     let r = interruptible(py, |stop| sweep::run_sweep(&exp, &opts, Some(stop), &()))?.map_err(err)?;
@@ -594,6 +629,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shipped, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_values, m)?)?;
     m.add_class::<SweepPlan>()?;
+    m.add_class::<OutputLock>()?;
     m.add_class::<Problem>()?;
     m.add_class::<env::VecEnv>()?;
     Ok(())
