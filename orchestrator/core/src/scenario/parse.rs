@@ -342,12 +342,14 @@ fn inputs(src: &Source, s: &Scenario, raw: &[S<RawInput>]) -> Result<Vec<InputDe
             .map(|(c, u)| (c.get_ref().clone(), u.get_ref().clone(), src.at(c, key(&format!("units.{}", c.get_ref())))))
             .collect();
         let mut columns = Vec::new();
+        let unit_of: std::collections::HashMap<&str, &str> = units.iter().map(|u| (u.0.as_str(), u.1.as_str())).collect();
         for (col, target) in &r.columns.get_ref().0 {
             let v = var_ref(src, s, target, &key(&format!("columns.{}", col.get_ref())))?;
-            let unit = units.iter().find(|u| &u.0 == col.get_ref()).map(|u| u.1.clone());
+            let unit = unit_of.get(col.get_ref().as_str()).map(|u| u.to_string());
             columns.push((col.get_ref().clone(), v, unit));
         }
-        if let Some((c, _, at)) = units.iter().find(|(c, ..)| !columns.iter().any(|x| &x.0 == c)) {
+        let named: std::collections::HashSet<&str> = columns.iter().map(|x| x.0.as_str()).collect();
+        if let Some((c, _, at)) = units.iter().find(|(c, ..)| !named.contains(c.as_str())) {
             return Err(Error::Invalid { at: at.clone(), message: format!("column '{c}' has a unit but is not in columns") });
         }
         if columns.is_empty() {

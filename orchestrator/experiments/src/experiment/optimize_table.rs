@@ -103,10 +103,11 @@ fn at_least(src: &Source, s: &S<i64>, key: &str, min: i64) -> Result<usize> {
 /// `[<table>.variables]`: `"instance.variable" = { from, to, unit, label }`, each once.
 fn variables(src: &Source, table: &str, raw: &Ordered<S<String>, S<RawVariable>>, base: &Scenario) -> Result<Vec<OptVariable>> {
     let mut variables: Vec<OptVariable> = Vec::new();
+    let mut listed = std::collections::HashSet::new();
     for (target, v) in &raw.0 {
         let key = format!("{table}.variables.\"{}\"", target.get_ref());
         let r = base.var_ref(target.get_ref(), src.at(target, &key))?;
-        if variables.iter().any(|x| x.instance == r.instance && x.variable == r.variable) {
+        if !listed.insert((r.instance.clone(), r.variable.clone())) {
             return Err(src.err(target, &key, "this variable is listed twice"));
         }
         let vr = v.get_ref();

@@ -10,6 +10,7 @@ use fescycle::toml_file::{Ordered, Source};
 use fescycle::values::{quantity, Override, ParamValue, VarRef};
 use fescycle::{Error, Num, Result};
 use serde::Deserialize;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use toml::Spanned;
 
@@ -188,17 +189,21 @@ fn sweep(src: &Source, s: &RawSweep, base: &Scenario) -> Result<SweepSpec> {
     if s.parameters.0.is_empty() {
         return Err(src.err_table("sweep", "sweep.parameters", "a sweep needs at least one parameter"));
     }
-    let mut groups: Vec<String> = Vec::new();
+    // names, groups and each group's first parameter by hash: linear in the parameters
+    let mut groups: HashMap<String, usize> = HashMap::new();
+    let mut first_of: HashMap<usize, usize> = HashMap::new();
+    let mut swept = HashSet::new();
     let mut params: Vec<SweptParameter> = Vec::new();
     for (target, range) in &s.parameters.0 {
         let key = format!("sweep.parameters.\"{}\"", target.get_ref());
         let r = base.var_ref(target.get_ref(), src.at(target, &key))?;
-        if params.iter().any(|p| p.instance == r.instance && p.variable == r.variable) {
+        if !swept.insert((r.instance.clone(), r.variable.clone())) {
             return Err(src.err(target, &key, "this parameter is swept twice"));
         }
         let (unit, values) = swept_values(src, range, &key)?;
         let group = if zip_all { 0 } else { group(&mut groups, range.get_ref().group.as_ref(), params.len()) };
-        if let Some(first) = params.iter().find(|p| p.group == group).filter(|p| p.values.len() != values.len()) {
+        let first = *first_of.entry(group).or_insert(params.len());
+        if let Some(first) = params.get(first).filter(|p| p.values.len() != values.len()) {
             return Err(src.err(
                 range,
                 &key,
@@ -228,15 +233,10 @@ fn sweep(src: &Source, s: &RawSweep, base: &Scenario) -> Result<SweepSpec> {
 
 /// The zip group of the parameter numbered `index`: its `group`'s (a new one the first time
 /// the name is seen), else a group of its own.
-fn group(groups: &mut Vec<String>, name: Option<&S<String>>, index: usize) -> usize {
+fn group(groups: &mut HashMap<String, usize>, name: Option<&S<String>>, index: usize) -> usize {
     let name = name.map(|g| g.get_ref().clone()).unwrap_or_else(|| format!("\u{0}{index}"));
-    match groups.iter().position(|x| *x == name) {
-        Some(i) => i,
-        None => {
-            groups.push(name);
-            groups.len() - 1
-        }
-    }
+    let next = groups.len();
+    *groups.entry(name).or_insert(next)
 }
 
 /// A swept parameter's unit and values: `values = [...]`, or a range `from`/`to` with `step`

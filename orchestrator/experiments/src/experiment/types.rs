@@ -373,3 +373,30 @@ impl Experiment {
         Ok(settings_sets.len() + 1)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_cells_that_a_spreadsheet_would_evaluate_are_guarded_and_read_back() {
+        for (text, cell) in [
+            ("=cmd|'/c calc'!A1", "'=cmd|'/c calc'!A1"),
+            ("+A1", "'+A1"),
+            ("-x", "'-x"),
+            ("@SUM(A1)", "'@SUM(A1)"),
+            ("\tx", "'\tx"),
+            ("\rx", "'\rx"),
+            ("'=x", "''=x"),
+            ("'plain", "''plain"),
+            ("-0.5", "-0.5"),
+            ("+3", "+3"),
+            ("-1e-3", "-1e-3"),
+            ("plain", "plain"),
+            ("", ""),
+        ] {
+            assert_eq!(guard_cell(text), cell, "{text:?}");
+            assert_eq!(unguard_cell(cell), text, "{cell:?}");
+        }
+    }
+}
