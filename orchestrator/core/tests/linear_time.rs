@@ -6,6 +6,7 @@
 //! release), a bound that still tells O(n) from O(n^2). Also: values in messages are clipped,
 //! and a number beyond a 64-bit float is named as written.
 
+#![allow(clippy::result_large_err)]
 mod common;
 
 use common::fmu_dir;

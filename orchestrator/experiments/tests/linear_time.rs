@@ -3,6 +3,7 @@
 //! old code (a scan of the parameters and groups so far for each one) took over 20 s at this
 //! size.
 
+#![allow(clippy::result_large_err)]
 use fescycle_experiments::experiment::Experiment;
 use std::time::{Duration, Instant};
 
@@ -28,7 +29,8 @@ fn a_sweep_of_100k_parameters_parses_at_once() {
     let mut params: String = (0..n).map(|k| format!("\"bike.nope{k}\" = {{ values = [1.0] }}\n")).collect();
     params.push_str("\" bike.nope7\" = { values = [1.0] }\n");
     let (r, dt) = parse(&format!("base = \"ch4.5.2\"\n[sweep]\n[sweep.parameters]\n{params}"));
-    let e = r.err().expect("a parameter swept twice").to_string();
+    let Err(e) = r else { panic!("a parameter swept twice was accepted") };
+    let e = e.to_string();
     assert!(e.contains("this parameter is swept twice"), "{e}");
     assert!(dt < Duration::from_secs(5), "{dt:?}");
 }
