@@ -63,7 +63,12 @@ impl fmt::Display for Location {
         if self.key.starts_with('<') {
             write!(f, "element {}: ", self.key)?;
         } else if !self.key.is_empty() {
-            write!(f, "key `{}`: ", self.key)?;
+            // a key is what someone wrote (a sets file's column, a program's override name):
+            // shown whole up to 200 characters, a 10 MB one clipped
+            match self.key.char_indices().nth(200) {
+                None => write!(f, "key `{}`: ", self.key)?,
+                Some((end, _)) => write!(f, "key `{}...`: ", &self.key[..end])?,
+            }
         }
         Ok(())
     }

@@ -168,6 +168,10 @@ fn values_in_messages_are_clipped_and_an_overflow_is_named_as_written() {
         let e = with(name, v);
         assert!(e.len() < 600 && e.contains(&format!("{}...", &huge[..60])), "{name}: {} chars: {}", e.len(), &e[..e.len().min(300)]);
     }
+    // a 10 MB variable name, written as a key (a sets file's column, a program's override)
+    let name = format!("bike.{huge}");
+    let e = with(&name, ParamValue::Real(1.0, None));
+    assert!(e.len() < 1000 && e.contains("unknown variable"), "{} chars: {}", e.len(), &e[..e.len().min(300)]);
     // a 10 MB name
     let e = Scenario::from_file(&fescycle::paths::scenarios_dir().join("ch4.5.2.toml"))
         .unwrap()
