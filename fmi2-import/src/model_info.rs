@@ -229,8 +229,13 @@ impl ModelInfo {
         self.by_name.get(name).map(|&i| &self.variables[i])
     }
 
-    /// A "; did you mean ...?" hint for an unknown name (closest names by edit distance).
+    /// A "; did you mean ...?" hint for an unknown name (closest names by edit distance);
+    /// none for a name longer than 128 bytes (no variable is near it, and the edit distance
+    /// of a 10 MB name would take seconds per variable).
     pub fn hint(&self, name: &str) -> String {
+        if name.len() > 128 {
+            return String::new();
+        }
         let mut scored: Vec<(usize, &str)> = self
             .variables
             .iter()

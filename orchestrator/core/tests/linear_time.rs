@@ -169,8 +169,11 @@ fn values_in_messages_are_clipped_and_an_overflow_is_named_as_written() {
         assert!(e.len() < 600 && e.contains(&format!("{}...", &huge[..60])), "{name}: {} chars: {}", e.len(), &e[..e.len().min(300)]);
     }
     // a 10 MB variable name, written as a key (a sets file's column, a program's override)
+    // (and at once: no "did you mean" by edit distance against a 10 MB name, 30 s before)
     let name = format!("bike.{huge}");
+    let t0 = Instant::now();
     let e = with(&name, ParamValue::Real(1.0, None));
+    assert!(t0.elapsed() < BOUND, "a 10 MB name: {:?}", t0.elapsed());
     assert!(e.len() < 1000 && e.contains("unknown variable"), "{} chars: {}", e.len(), &e[..e.len().min(300)]);
     // a 10 MB name
     let e = Scenario::from_file(&fescycle::paths::scenarios_dir().join("ch4.5.2.toml"))
