@@ -28,6 +28,28 @@ impl Location {
     }
 }
 
+/// Where each line of a text starts: the line of any byte offset by binary search, so a file
+/// with many entries is located in linear time overall, not rescanned from its start for each.
+#[derive(Clone, Debug, Default)]
+pub struct Lines {
+    /// Offsets of the bytes after each `\n`.
+    starts: Vec<usize>,
+    len: usize,
+}
+
+impl Lines {
+    pub fn new(text: &str) -> Lines {
+        let starts = text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i + 1).collect();
+        Lines { starts, len: text.len() }
+    }
+
+    /// The 1-based line of byte `offset` (past the end: the last line).
+    pub fn line_of(&self, offset: usize) -> usize {
+        let o = offset.min(self.len);
+        self.starts.partition_point(|&s| s <= o) + 1
+    }
+}
+
 impl fmt::Display for Location {
     /// `file:line: key `k`: ` (a prefix for a message); empty when nothing is known.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -41,7 +63,12 @@ impl fmt::Display for Location {
         if self.key.starts_with('<') {
             write!(f, "element {}: ", self.key)?;
         } else if !self.key.is_empty() {
-            write!(f, "key `{}`: ", self.key)?;
+            // a key is what someone wrote (a sets file's column, a program's override name):
+            // shown whole up to 200 characters, a 10 MB one clipped
+            match self.key.char_indices().nth(200) {
+                None => write!(f, "key `{}`: ", self.key)?,
+                Some((end, _)) => write!(f, "key `{}...`: ", &self.key[..end])?,
+            }
         }
         Ok(())
     }

@@ -182,6 +182,9 @@ fn choice<T: Copy>(src: &Source, s: &S<String>, key: &str, what: &str, options: 
 
 /// `[instances]`: name = FMU file, at least one.
 fn instances(src: &Source, raw: &S<Ordered<S<String>, S<String>>>) -> Result<Vec<InstanceDecl>> {
+    if raw.get_ref().0.len() > MAX_INSTANCES {
+        return Err(src.err(raw, "instances", too_many_instances(raw.get_ref().0.len())));
+    }
     let mut instances = Vec::new();
     for (k, v) in &raw.get_ref().0 {
         let name = k.get_ref().clone();
@@ -367,12 +370,14 @@ fn inputs(src: &Source, s: &Scenario, raw: &[S<RawInput>]) -> Result<Vec<InputDe
             .map(|(c, u)| (c.get_ref().clone(), u.get_ref().clone(), src.at(c, key(&format!("units.{}", c.get_ref())))))
             .collect();
         let mut columns = Vec::new();
+        let unit_of: std::collections::HashMap<&str, &str> = units.iter().map(|u| (u.0.as_str(), u.1.as_str())).collect();
         for (col, target) in &r.columns.get_ref().0 {
             let v = var_ref(src, s, target, &key(&format!("columns.{}", col.get_ref())))?;
-            let unit = units.iter().find(|u| &u.0 == col.get_ref()).map(|u| u.1.clone());
+            let unit = unit_of.get(col.get_ref().as_str()).map(|u| u.to_string());
             columns.push((col.get_ref().clone(), v, unit));
         }
-        if let Some((c, _, at)) = units.iter().find(|(c, ..)| !columns.iter().any(|x| &x.0 == c)) {
+        let named: std::collections::HashSet<&str> = columns.iter().map(|x| x.0.as_str()).collect();
+        if let Some((c, _, at)) = units.iter().find(|(c, ..)| !named.contains(c.as_str())) {
             return Err(Error::Invalid { at: at.clone(), message: format!("column '{c}' has a unit but is not in columns") });
         }
         if columns.is_empty() {
@@ -387,10 +392,11 @@ fn inputs(src: &Source, s: &Scenario, raw: &[S<RawInput>]) -> Result<Vec<InputDe
 /// `[record]`: the variables (each once) and the interval, a whole number of steps.
 fn record(src: &Source, s: &Scenario, r: &RawRecord) -> Result<RecordDecl> {
     let mut record = RecordDecl { variables: Vec::new(), every: 1 };
+    let mut seen = std::collections::HashSet::new();
     for (i, name) in r.variables.get_ref().iter().enumerate() {
         let key = format!("record.variables[{i}]");
         let v = var_ref(src, s, name, &key)?;
-        if record.variables.iter().any(|x| x.is(&v)) {
+        if !seen.insert((v.instance.clone(), v.variable.clone())) {
             return Err(src.err(name, key, format!("{v} is recorded twice")));
         }
         record.variables.push(v);

@@ -5,9 +5,9 @@ use super::xml::{self, Component, Connector, Parameter, ParameterBinding, Parame
 use crate::error::{Error, Location, Result};
 use crate::scenario::{
     whole_nanoseconds, Algorithm, ConnectionDecl, InputDecl, InstanceDecl, Initialization, Interpolation, MetricsDecl,
-    RecordDecl, Scenario, TimeGrid, DEFAULT_STEP,
+    RecordDecl, Scenario, TimeGrid, DEFAULT_STEP, MAX_INSTANCES, too_many_instances,
 };
-use crate::values::{Override, ParamValue, VarRef};
+use crate::values::{clip, Override, ParamValue, VarRef};
 use crate::Num;
 use fmi2_import::unpack::{clip, read_bounded, redacted, Limits, MAX_XML_ENV};
 use fmi2_import::{Causality, ModelInfo, VarType};
@@ -146,11 +146,15 @@ impl ElementPos {
 struct Doc {
     file: PathBuf,
     elements: Vec<ElementPos>,
+    /// The indices into `elements` of each local name's elements, in document order.
+    by_local: HashMap<String, Vec<usize>>,
 }
 
 impl Doc {
+    /// Linear in the text: lines are found by binary search, elements indexed by name.
     fn new(file: PathBuf, text: &str) -> Result<Doc> {
-        let line_of = |offset: u64| text.as_bytes()[..(offset as usize).min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
+        let lines = crate::error::Lines::new(text);
+        let line_of = |offset: u64| lines.line_of(usize::try_from(offset).unwrap_or(usize::MAX));
         let mut r = quick_xml::Reader::from_str(text);
         let mut elements = Vec::new();
         let mut open: Vec<String> = Vec::new();
@@ -190,7 +194,11 @@ impl Doc {
         if elements.is_empty() {
             return Err(malformed(&file, 1, "it has no elements"));
         }
-        Ok(Doc { file, elements })
+        let mut by_local: HashMap<String, Vec<usize>> = HashMap::new();
+        for (k, e) in elements.iter().enumerate() {
+            by_local.entry(e.local.clone()).or_default().push(k);
+        }
+        Ok(Doc { file, elements, by_local })
     }
 
     fn at(&self, k: usize) -> Location {
@@ -206,7 +214,7 @@ impl Doc {
 
     /// Index of the `n`-th (0-based) element with this local name.
     fn nth(&self, local: &str, n: usize) -> Option<usize> {
-        self.elements.iter().enumerate().filter(|(_, e)| e.local == local).nth(n).map(|(i, _)| i)
+        self.by_local.get(local).and_then(|v| v.get(n)).copied()
     }
 }
 
@@ -269,6 +277,10 @@ impl Reader {
         if components.is_empty() {
             return Err(Error::Invalid { at: sys_at, message: "the system has no components".into() });
         }
+        if components.len() > MAX_INSTANCES {
+            return Err(Error::Invalid { at: sys_at, message: too_many_instances(components.len()) });
+        }
+        let mut index: HashMap<&str, usize> = HashMap::new();
 
         // Components: instances, their connectors (checked against the FMUs), their bindings.
         let mut instances: Vec<InstanceDecl> = Vec::new();
@@ -276,12 +288,17 @@ impl Reader {
         let mut parameters = Vec::new();
         for c in components {
             let at = self.next("Component");
-            if let Some(first) = instances.iter().find(|i| i.name == c.name) {
+            if let Some(&first) = index.get(c.name.as_str()) {
                 return Err(Error::Invalid {
                     at,
-                    message: format!("a second component named '{}' (the first is on line {}); component names must be unique", c.name, first.at.line),
+                    message: format!(
+                        "a second component named '{}' (the first is on line {}); component names must be unique",
+                        clip(&c.name),
+                        instances[first].at.line
+                    ),
                 });
             }
+            index.insert(&c.name, instances.len());
             if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
                 return Err(Error::Invalid {
                     at,
@@ -348,7 +365,7 @@ impl Reader {
                 let Some(el) = el else {
                     return Err(err(format!("its {side} is a connector of the system ('{conn}'); fescycle connects component connectors only")));
                 };
-                let i = instances.iter().position(|x| &x.name == el).ok_or_else(|| {
+                let i = index.get(el.as_str()).copied().ok_or_else(|| {
                     err(format!(
                         "{side}Element '{el}' is not a component (components: {})",
                         instances.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", ")
