@@ -32,7 +32,8 @@
 //! - [`unpack`]: archives unpacked confined (regular files and folders only, nothing outside)
 //!   and bounded ([`unpack::Limits`]), into folders of [`temp`] that name their owner
 //!   process, so a later run removes those a crashed one left;
-//! - [`Error`]: every failure, naming the file, instance, function and the FMU's log lines.
+//! - [`Error`]: every failure, naming the file, instance, function and the FMU's log lines;
+//!   a name or value from a file shown in it as [`clip`] shows it.
 //!
 //! Shared with the project's exporter (`fmi2-export`) is only what both read from the
 //! standard, in the crate `fmi2-spec`: the C types of the API and of its functions, the base
@@ -40,6 +41,7 @@
 
 pub mod api;
 pub mod archive;
+pub mod clip;
 pub mod error;
 pub mod instance;
 pub mod log;

@@ -19,6 +19,7 @@
 //! | `FESCYCLE_MAX_XML_BYTES` | 64 MiB | an XML file read whole: an FMU's `modelDescription.xml`, an SSP's `.ssd` and `.ssv` files |
 
 pub use fmi2_spec::md::redacted;
+pub use crate::clip::clip;
 use std::io::{Read, Seek, Write};
 use std::path::{Component, Path, PathBuf};
 
@@ -79,15 +80,6 @@ pub fn bytes(n: u64) -> String {
         Some((name, u)) => format!("{n} bytes ({:.3} {name})", n as f64 / *u as f64).replace(".000 ", " "),
         None => format!("{n} bytes"),
     }
-}
-
-/// A name or value from a file, cut to 60 characters for a message.
-pub fn clip(s: &str) -> String {
-    let mut out: String = s.chars().take(60).map(|c| if c.is_control() { '?' } else { c }).collect();
-    if s.chars().count() > 60 {
-        out.push_str("...");
-    }
-    out
 }
 
 /// What kind of entry the zip external attributes declare (Unix `S_IFMT` bits; absent or

@@ -5,6 +5,7 @@
 #![allow(clippy::result_large_err)]
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
+use fescycle::TomlFile;
 use std::path::Path;
 use std::process::Command;
 

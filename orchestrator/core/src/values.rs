@@ -18,22 +18,8 @@ pub const MAX_STEPS: f64 = 1e9;
 
 // ----- values in messages -----
 
-/// The most characters of a value a message shows ([`clip`]).
-pub const SHOWN_CHARS: usize = 60;
-
-/// `text` as a message shows a value: whole up to [`SHOWN_CHARS`] characters, else its first
-/// ones and "..." (a 10 MB value is named, not echoed).
-pub fn clip(text: &str) -> std::borrow::Cow<'_, str> {
-    clip_to(text, SHOWN_CHARS)
-}
-
-/// [`clip`] to `n` characters.
-pub fn clip_to(text: &str, n: usize) -> std::borrow::Cow<'_, str> {
-    match text.char_indices().nth(n) {
-        None => std::borrow::Cow::Borrowed(text),
-        Some((end, _)) => std::borrow::Cow::Owned(format!("{}...", &text[..end])),
-    }
-}
+/// How messages show a value: [`clip`] (60 characters and "...", control characters as `?`).
+pub use fmi2_import::clip::{clip, clip_to, SHOWN_CHARS};
 
 // ----- instance.variable -----
 

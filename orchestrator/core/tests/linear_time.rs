@@ -9,6 +9,7 @@
 #![allow(clippy::result_large_err)]
 mod common;
 
+use fescycle::TomlFile;
 use common::fmu_dir;
 use fescycle::scenario::Scenario;
 use fescycle::system::{BuildOptions, System};

@@ -4,6 +4,7 @@
 //! size.
 
 #![allow(clippy::result_large_err)]
+use fescycle::TomlFile;
 use fescycle_experiments::experiment::Experiment;
 use std::time::{Duration, Instant};
 

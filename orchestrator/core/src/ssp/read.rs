@@ -9,7 +9,7 @@ use crate::scenario::{
 };
 use crate::values::{clip, Override, ParamValue, VarRef};
 use crate::Num;
-use fmi2_import::unpack::{clip, read_bounded, redacted, Limits, MAX_XML_ENV};
+use fmi2_import::unpack::{read_bounded, redacted, Limits, MAX_XML_ENV};
 use fmi2_import::{Causality, ModelInfo, VarType};
 use quick_xml::events::Event;
 use std::collections::HashMap;

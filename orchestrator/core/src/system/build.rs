@@ -2,19 +2,16 @@
 //! the [module documentation](super)).
 
 use super::table::{read_table, ColumnKind, Table};
+use super::models::Models;
 use super::{BuildOptions, Inputs, Outputs, Params, Rec, Slot, Src, Store, System};
 use crate::error::{Error, Result};
-use crate::linked::{linked_model_info, linked_slave};
 use crate::observe::Column;
-use crate::paths;
 use crate::scenario::{InputDecl, Scenario};
 use crate::values::{clip, Override, ParamValue, VarRef};
 use fmi2_import::model_info::{causality_name, type_name};
 use crate::Num;
-use fmi2_import::{Causality, Fmu, ModelInfo, Slave, VarInfo, VarType, Variability};
+use fmi2_import::{Causality, ModelInfo, Slave, VarInfo, VarType, Variability};
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 impl System {
     /// Resolve a scenario against its models, instantiate every instance and lay out the
@@ -63,126 +60,10 @@ impl System {
     }
 }
 
-// ----- 1. resolve: the models -----
-
-/// Each instance's model: an FMU (opened once per file) or a model crate linked directly.
-struct Models {
-    infos: Vec<Arc<ModelInfo>>,
-    /// The FMU of each instance (`None` on the monolithic path).
-    fmu_of: Vec<Option<Arc<Fmu>>>,
-    /// The FMU files opened, each once.
-    fmus: Vec<Arc<Fmu>>,
-    /// The FMU file of each instance run in a worker process (`isolation`), else `None`.
-    isolated: Vec<Option<PathBuf>>,
-}
-
-impl Models {
-    fn resolve(scenario: &Scenario, opts: &BuildOptions) -> Result<Models> {
-        let n = scenario.instances.len();
-        let mut m = Models { infos: Vec::with_capacity(n), fmu_of: Vec::with_capacity(n), fmus: Vec::new(), isolated: vec![None; n] };
-        let mut loaded: HashMap<PathBuf, (Arc<Fmu>, Arc<ModelInfo>)> = HashMap::new();
-        let mut described: HashMap<PathBuf, Arc<ModelInfo>> = HashMap::new();
-        for (i, decl) in scenario.instances.iter().enumerate() {
-            if !opts.monolithic && scenario.isolated(i) {
-                // Run in a worker process: only its modelDescription is read here.
-                let path = paths::resolve_fmu(&decl.fmu, &scenario.path, &opts.fmu_dir, &decl.at)?;
-                m.infos.push(super::isolated::model_info(&path, &mut described)?);
-                m.fmu_of.push(None);
-                m.isolated[i] = Some(path);
-            } else if opts.monolithic {
-                let id = Path::new(&decl.fmu).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-                let info =
-                    linked_model_info(&id).ok_or_else(|| Error::UnknownModel { at: decl.at.clone(), model: id.clone() })?;
-                m.infos.push(Arc::new(info));
-                m.fmu_of.push(None);
-            } else {
-                let path = paths::resolve_fmu(&decl.fmu, &scenario.path, &opts.fmu_dir, &decl.at)?;
-                let key = std::fs::canonicalize(&path).unwrap_or(path.clone());
-                let (fmu, info) = match loaded.get(&key) {
-                    Some(x) => x.clone(),
-                    None => {
-                        let fmu = open_shared(&path, &key)?;
-                        let info = Arc::new(fmu.info().clone());
-                        m.fmus.push(fmu.clone());
-                        loaded.insert(key, (fmu.clone(), info.clone()));
-                        (fmu, info)
-                    }
-                };
-                m.infos.push(info);
-                m.fmu_of.push(Some(fmu));
-            }
-        }
-        Ok(m)
-    }
-
-    /// The scenario with the variables the metrics read appended to its record list.
-    fn with_metric_variables(&self, scenario: &Scenario) -> Scenario {
-        let mut s = scenario.clone();
-        let refs: Vec<&ModelInfo> = self.infos.iter().map(|a| &**a).collect();
-        crate::metrics::add_to_record(&mut s, &refs);
-        s
-    }
-
-    /// `instance.variable` resolved: the instance's index and the variable.
-    fn var(&self, scenario: &Scenario, r: &VarRef) -> Result<(usize, VarInfo)> {
-        self.find(scenario, r).map(|(i, v)| (i, v.clone()))
-    }
-
-    /// [`Models::var`], borrowed.
-    fn find<'a>(&'a self, scenario: &Scenario, r: &VarRef) -> Result<(usize, &'a VarInfo)> {
-        let i = scenario.instance_index(&r.instance).expect("instance names were checked when parsing");
-        let info = &self.infos[i];
-        let v = info.find(&r.variable).ok_or_else(|| Error::UnknownVariable {
-            at: r.at.clone(),
-            instance: r.instance.clone(),
-            variable: clip(&r.variable).into_owned(),
-            model: info.model_identifier.clone(),
-            hint: info.hint(&r.variable),
-        })?;
-        Ok((i, v))
-    }
-
-    // ----- 2. instantiate -----
-
-    fn instantiate(&self, scenario: &Scenario) -> Result<Vec<Box<dyn Slave>>> {
-        let mut slaves = Vec::with_capacity(scenario.instances.len());
-        for (i, decl) in scenario.instances.iter().enumerate() {
-            slaves.push(match (&self.fmu_of[i], &self.isolated[i]) {
-                (Some(fmu), _) => Box::new(fmu.instantiate(&decl.name)?) as Box<dyn Slave>,
-                (None, Some(path)) => super::isolated::spawn(path, &decl.name)?,
-                (None, None) => linked_slave(&self.infos[i].model_identifier, &decl.name).expect("model checked when resolving"),
-            });
-        }
-        Ok(slaves)
-    }
-}
-
 /// "a parameter", "an input", "an output".
 fn with_article(word: &str) -> String {
     let vowel = word.starts_with(['a', 'e', 'i', 'o', 'u']);
     format!("{} {word}", if vowel { "an" } else { "a" })
-}
-
-/// An FMU archive opened once per process while any system uses it: systems built from the
-/// same file (unchanged since: same length and modification time) share its extracted folder
-/// and loaded library, each with its own instances (our FMUs and FMI 2.0 allow several
-/// instances of one loaded library). N systems of one scenario (a vectorised learning
-/// environment, the workers of a sweep) so cost one unzip and one `dlopen` per FMU, not N.
-fn open_shared(path: &Path, key: &Path) -> Result<Arc<Fmu>> {
-    use std::sync::{Mutex, OnceLock, Weak};
-    type Key = (PathBuf, u64, Option<std::time::SystemTime>);
-    static OPEN: OnceLock<Mutex<HashMap<Key, Weak<Fmu>>>> = OnceLock::new();
-    let meta = std::fs::metadata(path).ok();
-    let k: Key = (key.to_path_buf(), meta.as_ref().map(|m| m.len()).unwrap_or(0), meta.and_then(|m| m.modified().ok()));
-    let open = OPEN.get_or_init(|| Mutex::new(HashMap::new()));
-    let mut map = open.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some(fmu) = map.get(&k).and_then(Weak::upgrade) {
-        return Ok(fmu);
-    }
-    let fmu = Fmu::open(path)?;
-    map.retain(|_, w| w.strong_count() > 0);
-    map.insert(k, Arc::downgrade(&fmu));
-    Ok(fmu)
 }
 
 // ----- 1. resolve: every name of the scenario -----

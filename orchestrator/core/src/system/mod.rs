@@ -3,8 +3,8 @@
 //! the fixed-step master that runs it.
 //!
 //! **Building** ([`System::build`], [`build`]) reads top to bottom:
-//! 1. *resolve*: each instance's model (an FMU opened once per file, or a model crate linked
-//!    directly) and every name of the scenario: parameters typed and converted to the
+//! 1. *resolve*: each instance's model ([`models`]: an FMU opened once per file, a model
+//!    crate linked directly, or a worker process, [`isolated`]) and every name of the scenario: parameters typed and converted to the
 //!    variable's unit, connections and input tables checked (causality, type, one source per
 //!    input), recorded variables found; nothing is instantiated before all of it passed;
 //! 2. *instantiate*: `fmi2Instantiate` of every instance;
@@ -40,6 +40,7 @@
 mod build;
 mod initialise;
 mod isolated;
+mod models;
 mod step;
 mod table;
 
