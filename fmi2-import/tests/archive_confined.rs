@@ -8,20 +8,11 @@
 use fmi2_import::unpack::{self, Limits};
 use fmi2_import::{Error, Fmu};
 use std::io::Write;
+mod common;
+use common::fmu_dir;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
-fn fmu_dir() -> PathBuf {
-    let dir = std::env::var_os("FES_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"));
-    assert!(
-        dir.join("fes_bike.fmu").is_file(),
-        "{} is missing: run `cargo xtask package` first (or set FES_FMU_DIR)",
-        dir.join("fes_bike.fmu").display()
-    );
-    dir
-}
 
 type Writer = zip::ZipWriter<std::fs::File>;
 

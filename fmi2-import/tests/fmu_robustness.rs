@@ -9,18 +9,12 @@
 //!   signs, each case initialised and stepped in a thread of its own with a time limit.
 
 use fmi2_import::{Causality, Fmu, FmuInstance, Slave, Status, VarType};
-use std::path::{Path, PathBuf};
+mod common;
+use common::fmu_dir;
 use std::sync::mpsc;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-fn fmu_dir() -> PathBuf {
-    let dir = std::env::var_os("FES_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"));
-    assert!(dir.join("fes_bike.fmu").is_file(), "run `cargo xtask package` first (or set FES_FMU_DIR)");
-    dir
-}
 
 fn open(id: &str) -> Arc<Fmu> {
     Fmu::open(&fmu_dir().join(format!("{id}.fmu"))).unwrap()

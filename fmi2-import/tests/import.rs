@@ -6,20 +6,10 @@
 use fmi2_export::Instance;
 use fmi2_import::{Error, Fmu, Slave, Status};
 use fmu_bike::fmu::BikeFmu;
-use std::io::{Read, Write};
+mod common;
+use common::fmu_dir;
 use std::path::{Path, PathBuf};
 
-fn fmu_dir() -> PathBuf {
-    let dir = std::env::var_os("FES_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"));
-    assert!(
-        dir.join("fes_bike.fmu").is_file(),
-        "{} is missing: run `cargo xtask package` first (or set FES_FMU_DIR)",
-        dir.join("fes_bike.fmu").display()
-    );
-    dir
-}
 
 /// 200 steps of 5 ms of the bike with a knee torque on the right leg; the crank angle and
 /// speed after each step.
@@ -144,23 +134,14 @@ fn doctored(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
 
 /// A copy of `fes_bike.fmu` with its modelDescription and its shared library edited.
 fn doctored_with(dir: &Path, edit: impl Fn(String) -> String, binary: impl Fn(Vec<u8>) -> Vec<u8>) -> PathBuf {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(fmu_dir().join("fes_bike.fmu")).unwrap()).unwrap();
     let out = dir.join("doctored.fmu");
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
-    for i in 0..zin.len() {
-        let mut f = zin.by_index(i).unwrap();
-        let name = f.name().to_string();
-        let mut bytes = Vec::new();
-        f.read_to_end(&mut bytes).unwrap();
+    common::rezip::rezip(&fmu_dir().join("fes_bike.fmu"), &out, |name, bytes| {
         if name == "modelDescription.xml" {
-            bytes = edit(String::from_utf8(bytes).unwrap()).into_bytes();
+            common::rezip::edit_text(bytes, |x| edit(x.to_string()));
         } else if name.ends_with(".so") {
-            bytes = binary(bytes);
+            *bytes = binary(std::mem::take(bytes));
         }
-        zout.start_file(name, zip::write::SimpleFileOptions::default().unix_permissions(0o755)).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    zout.finish().unwrap();
+    });
     out
 }
 

@@ -6,7 +6,7 @@
 //! status "failed" and the rows it recorded). The worker's temporary folders live in one
 //! the master owns and removes, so a crashed worker leaves none.
 //!
-//! The protocol ([`Req`] / [`Request`], [`Response`]) is postcard (a compact binary serde
+//! The protocol ([`Request`], [`Response`]) is postcard (a compact binary serde
 //! format: varint lengths, raw little-endian floats) in frames of a 4-byte little-endian
 //! length and the message; one response per request, in order. The `fmi2Set*` calls are
 //! pipelined: the master sends them without waiting and reads their answers with the next
@@ -24,23 +24,24 @@ pub use proxy::RemoteInstance;
 pub use serve::serve;
 
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::io::{self, Read, Write};
 
-/// A request as the master writes it (borrowing its buffers); the same encoding as
-/// [`Request`], variant for variant.
-#[derive(Serialize)]
-pub enum Req<'a> {
+/// A request: the master writes it borrowing its buffers, the worker reads it into its own
+/// (the strings of `SetString` borrowed from the frame it read).
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+pub enum Request<'a> {
     SetupExperiment(f64, Option<f64>),
     EnterInitializationMode,
     ExitInitializationMode,
-    SetReal(&'a [u32], &'a [f64]),
-    SetInteger(&'a [u32], &'a [i32]),
-    SetBoolean(&'a [u32], &'a [bool]),
-    SetString(&'a [u32], &'a [&'a str]),
-    GetReal(&'a [u32]),
-    GetInteger(&'a [u32]),
-    GetBoolean(&'a [u32]),
-    GetString(&'a [u32]),
+    SetReal(Cow<'a, [u32]>, Cow<'a, [f64]>),
+    SetInteger(Cow<'a, [u32]>, Cow<'a, [i32]>),
+    SetBoolean(Cow<'a, [u32]>, Cow<'a, [bool]>),
+    SetString(Cow<'a, [u32]>, #[serde(borrow)] Cow<'a, [&'a str]>),
+    GetReal(Cow<'a, [u32]>),
+    GetInteger(Cow<'a, [u32]>),
+    GetBoolean(Cow<'a, [u32]>),
+    GetString(Cow<'a, [u32]>),
     DoStep(f64, f64),
     Terminated,
     LastSuccessfulTime,
@@ -49,30 +50,7 @@ pub enum Req<'a> {
     TakeLog,
     /// `fmi2DoStep(t, h)`, then `fmi2GetReal`, `fmi2GetInteger` and `fmi2GetBoolean` of
     /// these value references (the reads that followed the previous step), in one round trip.
-    DoStepGet(f64, f64, &'a [u32], &'a [u32], &'a [u32]),
-}
-
-/// A request as the worker reads it.
-#[derive(Debug, Deserialize, PartialEq)]
-pub enum Request {
-    SetupExperiment(f64, Option<f64>),
-    EnterInitializationMode,
-    ExitInitializationMode,
-    SetReal(Vec<u32>, Vec<f64>),
-    SetInteger(Vec<u32>, Vec<i32>),
-    SetBoolean(Vec<u32>, Vec<bool>),
-    SetString(Vec<u32>, Vec<String>),
-    GetReal(Vec<u32>),
-    GetInteger(Vec<u32>),
-    GetBoolean(Vec<u32>),
-    GetString(Vec<u32>),
-    DoStep(f64, f64),
-    Terminated,
-    LastSuccessfulTime,
-    Reset,
-    Terminate,
-    TakeLog,
-    DoStepGet(f64, f64, Vec<u32>, Vec<u32>, Vec<u32>),
+    DoStepGet(f64, f64, Cow<'a, [u32]>, Cow<'a, [u32]>, Cow<'a, [u32]>),
 }
 
 /// The worker's answer to a request (or, first of all, to opening the FMU: `Status(0)`).
@@ -104,7 +82,7 @@ pub enum WireError {
 }
 
 /// The protocol's version: the master passes it to `serve`, which refuses another (a worker
-/// program left from another build). Bumped with any change to [`Req`] or [`Response`].
+/// program left from another build). Bumped with any change to [`Request`] or [`Response`].
 pub const PROTOCOL: u32 = 2;
 
 /// The largest frame either side accepts (a bound for a corrupted length).
@@ -146,7 +124,7 @@ pub(crate) fn read_frame<R: Read>(r: &mut R, buf: &mut Vec<u8>) -> io::Result<bo
     Ok(true)
 }
 
-/// The names of the functions a [`Req`] calls, for errors (which hold `&'static str`).
+/// The names of the functions a [`Request`] calls, for errors (which hold `&'static str`).
 pub(crate) const FUNCTIONS: &[&str] = &[
     "fmi2Instantiate",
     "fmi2SetupExperiment",
@@ -176,24 +154,27 @@ pub(crate) fn static_function(name: &str) -> &'static str {
 mod tests {
     use super::*;
 
-    fn round_trip(req: &Req) -> Request {
+    /// `req` written as the master writes it and read back as the worker reads it.
+    fn round_trip(req: &Request, check: impl FnOnce(Request)) {
         let mut buf = Vec::new();
         let mut wire = Vec::new();
         write_frame(&mut wire, &mut buf, req).unwrap();
         let mut back = Vec::new();
         assert!(read_frame(&mut wire.as_slice(), &mut back).unwrap());
-        postcard::from_bytes(&back).unwrap()
+        check(postcard::from_bytes(&back).unwrap())
     }
 
     #[test]
-    fn borrowed_and_owned_requests_encode_alike() {
-        assert_eq!(round_trip(&Req::SetReal(&[1, 2], &[0.5, -1e300])), Request::SetReal(vec![1, 2], vec![0.5, -1e300]));
-        assert_eq!(round_trip(&Req::SetString(&[7], &["a b"])), Request::SetString(vec![7], vec!["a b".into()]));
-        assert_eq!(round_trip(&Req::DoStep(0.25, 0.005)), Request::DoStep(0.25, 0.005));
-        assert_eq!(round_trip(&Req::TakeLog), Request::TakeLog);
-        assert_eq!(round_trip(&Req::SetupExperiment(0.0, None)), Request::SetupExperiment(0.0, None));
-        assert_eq!(round_trip(&Req::GetBoolean(&[3, 4])), Request::GetBoolean(vec![3, 4]));
-        assert_eq!(round_trip(&Req::DoStepGet(1.0, 0.5, &[1], &[], &[2, 3])), Request::DoStepGet(1.0, 0.5, vec![1], vec![], vec![2, 3]));
+    fn borrowed_requests_are_read_back_as_written() {
+        let (vrs, values, strings) = ([1u32, 2], [0.5, -1e300], ["a b"]);
+        round_trip(&Request::SetReal(vrs[..].into(), values[..].into()), |r| assert_eq!(r, Request::SetReal(vec![1, 2].into(), vec![0.5, -1e300].into())));
+        round_trip(&Request::SetString(vrs[..1].into(), strings[..].into()), |r| assert_eq!(r, Request::SetString(vec![1].into(), vec!["a b"].into())));
+        round_trip(&Request::DoStep(0.25, 0.005), |r| assert_eq!(r, Request::DoStep(0.25, 0.005)));
+        round_trip(&Request::TakeLog, |r| assert_eq!(r, Request::TakeLog));
+        round_trip(&Request::SetupExperiment(0.0, None), |r| assert_eq!(r, Request::SetupExperiment(0.0, None)));
+        round_trip(&Request::GetBoolean(vrs[..].into()), |r| assert_eq!(r, Request::GetBoolean(vec![1, 2].into())));
+        let step = Request::DoStepGet(1.0, 0.5, vrs[..1].into(), (&[][..]).into(), vrs[..].into());
+        round_trip(&step, |r| assert_eq!(r, Request::DoStepGet(1.0, 0.5, vec![1].into(), vec![].into(), vec![1, 2].into())));
     }
 
     #[test]

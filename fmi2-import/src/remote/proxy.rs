@@ -1,7 +1,7 @@
 //! The master's side: a [`Slave`] whose every call is one request to the worker process and
 //! one response.
 
-use super::{read_frame, static_function, write_frame_unflushed, Req, Response, WireError};
+use super::{read_frame, static_function, write_frame_unflushed, Request, Response, WireError};
 use crate::error::{Error, LogLines, Result};
 use crate::log::LogLine;
 use crate::probe::{describe_exit, wait_timeout, worker_program, NO_PROBE_ENV};
@@ -106,9 +106,9 @@ impl RemoteInstance {
         self.prefetched = None;
         let plan = std::mem::take(&mut self.plan);
         let r = if plan.is_empty() {
-            self.call(&Req::DoStep(t, h), "fmi2DoStep", Some(t))
+            self.call(&Request::DoStep(t, h), "fmi2DoStep", Some(t))
         } else {
-            self.call(&Req::DoStepGet(t, h, &plan.real, &plan.int, &plan.bool), "fmi2DoStep", Some(t))
+            self.call(&Request::DoStepGet(t, h, plan.real[..].into(), plan.int[..].into(), plan.bool[..].into()), "fmi2DoStep", Some(t))
         };
         self.plan = plan;
         self.recording.real.clone_from(&self.plan.real);
@@ -128,7 +128,7 @@ impl RemoteInstance {
     /// One request and its response; a `Failed` response is the error it carries. The
     /// answers of the pipelined set calls are read first: the first failed one is the error,
     /// the worst status is kept in `carried`.
-    fn call(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Response> {
+    fn call(&mut self, req: &Request, function: &'static str, time: Option<f64>) -> Result<Response> {
         self.send(req, function, time, true)?;
         let failed_set = self.drain();
         let r = self.receive(function, time);
@@ -139,7 +139,7 @@ impl RemoteInstance {
     }
 
     /// A set call, sent without waiting for its answer (read with the next call's).
-    fn defer(&mut self, req: &Req, function: &'static str) -> Result<Status> {
+    fn defer(&mut self, req: &Request, function: &'static str) -> Result<Status> {
         self.other_call();
         self.send(req, function, None, false)?;
         self.pending.push_back(function);
@@ -151,7 +151,7 @@ impl RemoteInstance {
         Ok(Status::Ok)
     }
 
-    fn send(&mut self, req: &Req, function: &'static str, time: Option<f64>, flush: bool) -> Result<()> {
+    fn send(&mut self, req: &Request, function: &'static str, time: Option<f64>, flush: bool) -> Result<()> {
         if let Some(how) = &self.dead {
             return Err(self.died(how.clone(), function, time));
         }
@@ -249,7 +249,7 @@ impl RemoteInstance {
         }
     }
 
-    fn status(&mut self, req: &Req, function: &'static str, time: Option<f64>) -> Result<Status> {
+    fn status(&mut self, req: &Request, function: &'static str, time: Option<f64>) -> Result<Status> {
         self.other_call();
         match self.call(req, function, time)? {
             Response::Status(s) => Ok(self.merged(s)),
@@ -307,25 +307,25 @@ impl Slave for RemoteInstance {
         &self.name
     }
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<Status> {
-        self.status(&Req::SetupExperiment(start_time, stop_time), "fmi2SetupExperiment", None)
+        self.status(&Request::SetupExperiment(start_time, stop_time), "fmi2SetupExperiment", None)
     }
     fn enter_initialization_mode(&mut self) -> Result<Status> {
-        self.status(&Req::EnterInitializationMode, "fmi2EnterInitializationMode", None)
+        self.status(&Request::EnterInitializationMode, "fmi2EnterInitializationMode", None)
     }
     fn exit_initialization_mode(&mut self) -> Result<Status> {
-        self.status(&Req::ExitInitializationMode, "fmi2ExitInitializationMode", None)
+        self.status(&Request::ExitInitializationMode, "fmi2ExitInitializationMode", None)
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status> {
-        self.defer(&Req::SetReal(vrs, values), "fmi2SetReal")
+        self.defer(&Request::SetReal(vrs.into(), values.into()), "fmi2SetReal")
     }
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status> {
-        self.defer(&Req::SetInteger(vrs, values), "fmi2SetInteger")
+        self.defer(&Request::SetInteger(vrs.into(), values.into()), "fmi2SetInteger")
     }
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status> {
-        self.defer(&Req::SetBoolean(vrs, values), "fmi2SetBoolean")
+        self.defer(&Request::SetBoolean(vrs.into(), values.into()), "fmi2SetBoolean")
     }
     fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status> {
-        self.defer(&Req::SetString(vrs, values), "fmi2SetString")
+        self.defer(&Request::SetString(vrs.into(), values.into()), "fmi2SetString")
     }
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
         if self.recording_on && self.recording.real != vrs {
@@ -336,7 +336,7 @@ impl Slave for RemoteInstance {
             out.copy_from_slice(&v.0);
             return Ok(Status::Ok);
         }
-        match self.call(&Req::GetReal(vrs), "fmi2GetReal", None)? {
+        match self.call(&Request::GetReal(vrs.into()), "fmi2GetReal", None)? {
             Response::Reals(s, v) => fill(out, &v, &self.name, "fmi2GetReal").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetReal")),
         }
@@ -350,7 +350,7 @@ impl Slave for RemoteInstance {
             out.copy_from_slice(&v.1);
             return Ok(Status::Ok);
         }
-        match self.call(&Req::GetInteger(vrs), "fmi2GetInteger", None)? {
+        match self.call(&Request::GetInteger(vrs.into()), "fmi2GetInteger", None)? {
             Response::Integers(s, v) => fill(out, &v, &self.name, "fmi2GetInteger").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetInteger")),
         }
@@ -364,7 +364,7 @@ impl Slave for RemoteInstance {
             out.copy_from_slice(&v.2);
             return Ok(Status::Ok);
         }
-        match self.call(&Req::GetBoolean(vrs), "fmi2GetBoolean", None)? {
+        match self.call(&Request::GetBoolean(vrs.into()), "fmi2GetBoolean", None)? {
             Response::Booleans(s, v) => fill(out, &v, &self.name, "fmi2GetBoolean").map(|_| self.merged(s)),
             other => Err(self.unexpected(other, "fmi2GetBoolean")),
         }
@@ -373,7 +373,7 @@ impl Slave for RemoteInstance {
         self.step(t, h)
     }
     fn get_string(&mut self, vrs: &[u32], out: &mut Vec<String>) -> Result<Status> {
-        match self.call(&Req::GetString(vrs), "fmi2GetString", None)? {
+        match self.call(&Request::GetString(vrs.into()), "fmi2GetString", None)? {
             Response::Strings(s, v) => {
                 *out = v;
                 Ok(self.merged(s))
@@ -382,25 +382,25 @@ impl Slave for RemoteInstance {
         }
     }
     fn terminated(&mut self) -> Result<bool> {
-        match self.call(&Req::Terminated, "fmi2GetBooleanStatus", None)? {
+        match self.call(&Request::Terminated, "fmi2GetBooleanStatus", None)? {
             Response::Flag(b) => Ok(b),
             other => Err(self.unexpected(other, "fmi2GetBooleanStatus")),
         }
     }
     fn last_successful_time(&mut self) -> Result<f64> {
-        match self.call(&Req::LastSuccessfulTime, "fmi2GetRealStatus", None)? {
+        match self.call(&Request::LastSuccessfulTime, "fmi2GetRealStatus", None)? {
             Response::Time(t) => Ok(t),
             other => Err(self.unexpected(other, "fmi2GetRealStatus")),
         }
     }
     fn reset(&mut self) -> Result<Status> {
-        self.status(&Req::Reset, "fmi2Reset", None)
+        self.status(&Request::Reset, "fmi2Reset", None)
     }
     fn terminate(&mut self) -> Result<Status> {
-        self.status(&Req::Terminate, "fmi2Terminate", None)
+        self.status(&Request::Terminate, "fmi2Terminate", None)
     }
     fn take_log(&mut self) -> Vec<LogLine> {
-        match self.call(&Req::TakeLog, "fmi2GetBooleanStatus", None) {
+        match self.call(&Request::TakeLog, "fmi2GetBooleanStatus", None) {
             Ok(Response::Log(lines)) => lines.into_iter().map(|(status, category, message)| LogLine { status, category, message }).collect(),
             _ => Vec::new(),
         }

@@ -78,10 +78,7 @@ fn answer(inst: &mut FmuInstance, req: Request, strings: &mut Vec<String>) -> Re
         Request::SetReal(vrs, v) => st(inst.set_real(&vrs, &v)),
         Request::SetInteger(vrs, v) => st(inst.set_integer(&vrs, &v)),
         Request::SetBoolean(vrs, v) => st(inst.set_boolean(&vrs, &v)),
-        Request::SetString(vrs, v) => {
-            let refs: Vec<&str> = v.iter().map(String::as_str).collect();
-            st(inst.set_string(&vrs, &refs))
-        }
+        Request::SetString(vrs, v) => st(inst.set_string(&vrs, &v)),
         Request::GetReal(vrs) => {
             let mut out = vec![0.0; vrs.len()];
             let r = inst.get_real(&vrs, &mut out);

@@ -7,7 +7,6 @@
 mod common;
 use fescycle::fmi2_import::temp::owner_prefix;
 use fescycle::fmi2_import::unpack::clip;
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -139,23 +138,15 @@ fn finding_9_the_next_run_removes_the_folders_a_crashed_run_left() {
 fn ssp_with_bike_source(dir: &Path, source: &str) -> PathBuf {
     let o = fescycle(dir).args(["export-ssp", "ch4.5.2", "-o", "system.ssp"]).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(dir.join("system.ssp")).unwrap()).unwrap();
     let out = dir.join("evil.ssp");
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
-    for i in 0..zin.len() {
-        let mut f = zin.by_index(i).unwrap();
-        let name = f.name().to_string();
-        let mut bytes = Vec::new();
-        f.read_to_end(&mut bytes).unwrap();
+    common::rezip::rezip(&dir.join("system.ssp"), &out, |name, bytes| {
         if name == "SystemStructure.ssd" {
-            let t = String::from_utf8(bytes).unwrap();
-            assert!(t.contains("source=\"resources/fes_bike.fmu\""));
-            bytes = t.replace("source=\"resources/fes_bike.fmu\"", &format!("source=\"{source}\"")).into_bytes();
+            common::rezip::edit_text(bytes, |t| {
+                assert!(t.contains("source=\"resources/fes_bike.fmu\""));
+                t.replace("source=\"resources/fes_bike.fmu\"", &format!("source=\"{source}\""))
+            });
         }
-        zout.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    zout.finish().unwrap();
+    });
     out
 }
 

@@ -4,30 +4,8 @@
 
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
-use std::io::{Read, Write};
 use std::path::Path;
 use std::process::Command;
-
-/// A copy of the FMU `src` at `dest` with its library patched.
-fn patched(src: &Path, dest: &Path, patch: impl FnOnce(&mut Vec<u8>)) {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(dest).unwrap());
-    let mut patch = Some(patch);
-    for i in 0..zin.len() {
-        let mut e = zin.by_index(i).unwrap();
-        let name = e.name().to_string();
-        let mut bytes = Vec::new();
-        e.read_to_end(&mut bytes).unwrap();
-        if name.ends_with(".so") {
-            if let Some(p) = patch.take() {
-                p(&mut bytes);
-            }
-        }
-        zout.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    zout.finish().unwrap();
-}
 
 fn leftovers(tmp: &Path) -> Vec<String> {
     std::fs::read_dir(tmp).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with("fescycle-")).collect()
@@ -37,7 +15,12 @@ fn leftovers(tmp: &Path) -> Vec<String> {
 fn a_corrupted_library_is_an_error_naming_the_fmu_not_a_segfault() {
     let d = tempfile::tempdir().unwrap();
     let tmp = tempfile::tempdir().unwrap();
-    patched(&common::fmu_dir().join("fes_bike.fmu"), &d.path().join("evil.fmu"), |b| b[87] ^= 0x40);
+    // One bit of the first program header's p_vaddr flipped: the loader maps it and crashes.
+    common::rezip::rezip(&common::fmu_dir().join("fes_bike.fmu"), &d.path().join("evil.fmu"), |name, b| {
+        if name.ends_with(".so") {
+            b[87] ^= 0x40
+        }
+    });
     std::fs::write(d.path().join("sc.toml"), "[simulation]\nstop_time = 0.05\nstep = 0.005\n[instances]\nbike = \"evil.fmu\"\n").unwrap();
     for cmd in ["validate", "run"] {
         let o = Command::new(env!("CARGO_BIN_EXE_fescycle"))

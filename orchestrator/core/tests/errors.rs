@@ -4,7 +4,6 @@
 #![allow(clippy::result_large_err)]
 mod common;
 use common::*;
-use std::io::Write;
 use std::path::Path;
 
 /// 1-based line of the first line of `text` containing `needle`.
@@ -171,26 +170,14 @@ fn bad_zip() {
 /// A copy of a packaged FMU with `edit` applied to its modelDescription and `binary` (when
 /// given) as the shared library.
 fn doctored_fmu(dir: &Path, name: &str, edit: impl Fn(String) -> String, binary: Option<Vec<u8>>) {
-    let src = fmu_dir().join(name);
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(dir.join(name)).unwrap());
-    for i in 0..zin.len() {
-        let mut f = zin.by_index(i).unwrap();
-        let fname = f.name().to_string();
-        let mut bytes = Vec::new();
-        std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
+    rezip::rezip(&fmu_dir().join(name), &dir.join(name), |fname, bytes| {
         if fname == "modelDescription.xml" {
-            bytes = edit(String::from_utf8(bytes).unwrap()).into_bytes();
+            rezip::edit_text(bytes, |x| edit(x.to_string()));
         }
-        if fname.ends_with(".so") {
-            if let Some(b) = &binary {
-                bytes = b.clone();
-            }
+        if let (true, Some(b)) = (fname.ends_with(".so"), &binary) {
+            bytes.clone_from(b);
         }
-        zout.start_file(fname, zip::write::SimpleFileOptions::default()).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    zout.finish().unwrap();
+    });
 }
 
 #[test]

@@ -243,25 +243,14 @@ fn the_nanosecond_time_grid_is_libcosims_clock() {
 
 #[test]
 fn an_fmu_that_needs_its_execution_tool_gets_a_warning() {
-    use std::io::{Read, Write};
     let d = tempfile::tempdir().unwrap();
     // A copy of the probe whose modelDescription says needsExecutionTool="true".
-    let src = test_fmu_dir().join("feature_probe.fmu");
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(&src).unwrap()).unwrap();
     let copy = d.path().join("feature_probe.fmu");
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(&copy).unwrap());
-    for i in 0..zin.len() {
-        let mut f = zin.by_index(i).unwrap();
-        let mut bytes = Vec::new();
-        f.read_to_end(&mut bytes).unwrap();
-        if f.name() == "modelDescription.xml" {
-            bytes = String::from_utf8(bytes).unwrap().replace("needsExecutionTool=\"false\"", "needsExecutionTool=\"true\"").into_bytes();
+    common::rezip::rezip(&test_fmu_dir().join("feature_probe.fmu"), &copy, |name, bytes| {
+        if name == "modelDescription.xml" {
+            common::rezip::edit_text(bytes, |x| x.replace("needsExecutionTool=\"false\"", "needsExecutionTool=\"true\""));
         }
-        let opts = zip::write::SimpleFileOptions::default().unix_permissions(f.unix_mode().unwrap_or(0o644));
-        zout.start_file(f.name(), opts).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    zout.finish().unwrap();
+    });
     // The scenario's own directory is searched first.
     let r = run(&scenario(d.path(), PROBE), &RunOptions { out_dir: d.path().join("out"), build: opts() }, None, &()).unwrap();
     assert!(

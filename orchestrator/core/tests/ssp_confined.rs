@@ -11,7 +11,7 @@ use fescycle::TomlFile;
 use common::fmu_dir;
 use fescycle::fmi2_import::unpack::clip;
 use fescycle::scenario::Scenario;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// ch4.5.2 exported to `dir/system.ssp`.
@@ -25,25 +25,17 @@ fn exported(dir: &Path) -> PathBuf {
 
 /// A copy of `ssp` as `dir/name` with its SSD edited and `extra` entries added.
 fn rewritten(ssp: &Path, dir: &Path, name: &str, edit: impl Fn(&str) -> String, extra: impl FnOnce(&mut zip::ZipWriter<std::fs::File>)) -> PathBuf {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(ssp).unwrap()).unwrap();
     let out = dir.join(name);
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
-    for i in 0..zin.len() {
-        let mut f = zin.by_index(i).unwrap();
-        let n = f.name().to_string();
-        let mut bytes = Vec::new();
-        f.read_to_end(&mut bytes).unwrap();
+    let ssd = |n: &str, bytes: &mut Vec<u8>| {
         if n == "SystemStructure.ssd" {
-            let text = String::from_utf8(bytes).unwrap();
-            let changed = edit(&text);
-            assert_ne!(changed, text, "the edit changed nothing");
-            bytes = changed.into_bytes();
+            common::rezip::edit_text(bytes, |text| {
+                let changed = edit(text);
+                assert_ne!(changed, text, "the edit changed nothing");
+                changed
+            });
         }
-        zout.start_file(n, zip::write::SimpleFileOptions::default()).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    extra(&mut zout);
-    zout.finish().unwrap();
+    };
+    common::rezip::rezip_with(ssp, &out, ssd, extra);
     out
 }
 

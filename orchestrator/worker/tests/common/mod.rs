@@ -2,7 +2,9 @@
 //! library, and the worker program of this build.
 #![allow(dead_code)]
 
-use std::io::{Read, Write};
+#[path = "../../../../fmi2-import/tests/common/rezip.rs"]
+pub mod rezip;
+
 use std::path::{Path, PathBuf};
 
 /// The packaged FMUs ($FES_FMU_DIR or <workspace>/target/fmu); panics (the test fails) when
@@ -35,24 +37,14 @@ pub fn use_this_worker() {
 /// A copy of the FMU `src` at `dest` whose shared library (`binaries/linux64/*.so`) `patch`
 /// changed; every other entry as it was.
 pub fn patched(src: &Path, dest: &Path, patch: impl FnOnce(&mut Vec<u8>)) {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(dest).unwrap());
     let mut patch = Some(patch);
-    for i in 0..zin.len() {
-        let mut e = zin.by_index(i).unwrap();
-        let name = e.name().to_string();
-        let mut bytes = Vec::new();
-        e.read_to_end(&mut bytes).unwrap();
+    rezip::rezip(src, dest, |name, bytes| {
         if name.starts_with("binaries/") && name.ends_with(".so") {
             if let Some(p) = patch.take() {
-                p(&mut bytes);
+                p(bytes);
             }
         }
-        let opts = zip::write::SimpleFileOptions::default().unix_permissions(0o755);
-        zout.start_file(name, opts).unwrap();
-        zout.write_all(&bytes).unwrap();
-    }
-    zout.finish().unwrap();
+    });
 }
 
 /// Folders `fescycle-*` (unpacked archives, worker folders) in `dir`.
