@@ -5,6 +5,8 @@
 
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
+#[path = "../../../fmi2-import/tests/common/rezip.rs"]
+mod rezip;
 use fescycle::fmi2_import::temp::owner_prefix;
 use fescycle::fmi2_import::unpack::clip;
 use std::path::{Path, PathBuf};
@@ -139,9 +141,9 @@ fn ssp_with_bike_source(dir: &Path, source: &str) -> PathBuf {
     let o = fescycle(dir).args(["export-ssp", "ch4.5.2", "-o", "system.ssp"]).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     let out = dir.join("evil.ssp");
-    common::rezip::rezip(&dir.join("system.ssp"), &out, |name, bytes| {
+    rezip::rezip(&dir.join("system.ssp"), &out, |name, bytes| {
         if name == "SystemStructure.ssd" {
-            common::rezip::edit_text(bytes, |t| {
+            rezip::edit_text(bytes, |t| {
                 assert!(t.contains("source=\"resources/fes_bike.fmu\""));
                 t.replace("source=\"resources/fes_bike.fmu\"", &format!("source=\"{source}\""))
             });

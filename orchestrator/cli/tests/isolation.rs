@@ -4,6 +4,8 @@
 
 #[path = "../../core/tests/common/mod.rs"]
 mod common;
+#[path = "../../../fmi2-import/tests/common/rezip.rs"]
+mod rezip;
 use std::path::Path;
 use std::process::Command;
 
@@ -16,7 +18,7 @@ fn a_corrupted_library_is_an_error_naming_the_fmu_not_a_segfault() {
     let d = tempfile::tempdir().unwrap();
     let tmp = tempfile::tempdir().unwrap();
     // One bit of the first program header's p_vaddr flipped: the loader maps it and crashes.
-    common::rezip::rezip(&common::fmu_dir().join("fes_bike.fmu"), &d.path().join("evil.fmu"), |name, b| {
+    rezip::rezip(&common::fmu_dir().join("fes_bike.fmu"), &d.path().join("evil.fmu"), |name, b| {
         if name.ends_with(".so") {
             b[87] ^= 0x40
         }

@@ -3,6 +3,8 @@
 
 #![allow(clippy::result_large_err)]
 mod common;
+#[path = "../../../fmi2-import/tests/common/rezip.rs"]
+mod rezip;
 use common::*;
 use std::path::Path;
 

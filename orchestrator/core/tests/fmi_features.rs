@@ -8,6 +8,8 @@
 //! with FMPy.
 
 mod common;
+#[path = "../../../fmi2-import/tests/common/rezip.rs"]
+mod rezip;
 
 use fescycle::TomlFile;
 use common::{scenario_in, test_fmu_dir, Memory};
@@ -246,9 +248,9 @@ fn an_fmu_that_needs_its_execution_tool_gets_a_warning() {
     let d = tempfile::tempdir().unwrap();
     // A copy of the probe whose modelDescription says needsExecutionTool="true".
     let copy = d.path().join("feature_probe.fmu");
-    common::rezip::rezip(&test_fmu_dir().join("feature_probe.fmu"), &copy, |name, bytes| {
+    rezip::rezip(&test_fmu_dir().join("feature_probe.fmu"), &copy, |name, bytes| {
         if name == "modelDescription.xml" {
-            common::rezip::edit_text(bytes, |x| x.replace("needsExecutionTool=\"false\"", "needsExecutionTool=\"true\""));
+            rezip::edit_text(bytes, |x| x.replace("needsExecutionTool=\"false\"", "needsExecutionTool=\"true\""));
         }
     });
     // The scenario's own directory is searched first.

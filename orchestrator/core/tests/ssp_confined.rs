@@ -6,6 +6,8 @@
 //! packaged FMUs (ch4.5.2 exported).
 
 mod common;
+#[path = "../../../fmi2-import/tests/common/rezip.rs"]
+mod rezip;
 
 use fescycle::TomlFile;
 use common::fmu_dir;
@@ -28,14 +30,14 @@ fn rewritten(ssp: &Path, dir: &Path, name: &str, edit: impl Fn(&str) -> String, 
     let out = dir.join(name);
     let ssd = |n: &str, bytes: &mut Vec<u8>| {
         if n == "SystemStructure.ssd" {
-            common::rezip::edit_text(bytes, |text| {
+            rezip::edit_text(bytes, |text| {
                 let changed = edit(text);
                 assert_ne!(changed, text, "the edit changed nothing");
                 changed
             });
         }
     };
-    common::rezip::rezip_with(ssp, &out, ssd, extra);
+    rezip::rezip_with(ssp, &out, ssd, extra);
     out
 }
 

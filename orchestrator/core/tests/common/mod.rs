@@ -1,9 +1,6 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code, clippy::result_large_err)]
 
-#[path = "../../../../fmi2-import/tests/common/rezip.rs"]
-pub mod rezip;
-
 use fescycle::TomlFile;
 use fescycle::observe::{Column, Observer};
 use fescycle::system::{BuildOptions, RunControl, System};
