@@ -8,7 +8,7 @@
 use fmi2_import::unpack::{self, Limits};
 use fmi2_import::{Error, Fmu};
 use std::io::Write;
-mod common;
+use crate::common;
 use common::fmu_dir;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;

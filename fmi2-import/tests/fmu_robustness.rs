@@ -9,7 +9,7 @@
 //!   signs, each case initialised and stepped in a thread of its own with a time limit.
 
 use fmi2_import::{Causality, Fmu, FmuInstance, Slave, Status, VarType};
-mod common;
+use crate::common;
 use common::fmu_dir;
 use std::sync::mpsc;
 use std::sync::Arc;

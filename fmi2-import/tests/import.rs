@@ -6,7 +6,7 @@
 use fmi2_export::Instance;
 use fmi2_import::{Error, Fmu, Slave, Status};
 use fmu_bike::fmu::BikeFmu;
-mod common;
+use crate::common;
 use common::fmu_dir;
 use std::path::{Path, PathBuf};
 

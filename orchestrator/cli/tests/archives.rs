@@ -3,10 +3,8 @@
 //! runs removed by the next run (finding 9), and `export-ssp -o` that never overwrites or
 //! writes through a link unless told to. Each run gets its own TMPDIR, checked empty after.
 
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
-#[path = "../../../fmi2-import/tests/common/rezip.rs"]
-mod rezip;
+use crate::common;
+use crate::rezip;
 use fescycle::fmi2_import::temp::owner_prefix;
 use fescycle::fmi2_import::unpack::clip;
 use std::path::{Path, PathBuf};

@@ -5,8 +5,7 @@
 //! spreadsheet formulas; a sets file read in linear time and bounded memory.
 
 #![allow(clippy::result_large_err)]
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 use fescycle::TomlFile;
 use std::path::Path;
 use std::process::Command;

@@ -2,8 +2,7 @@
 //! assertions: the numbers are measured (and recorded in the README), not tested.
 
 // The core's test helpers (one copy for the three crates).
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 use common::*;
 use serde_json::Value;
 use std::process::Command;

@@ -1,8 +1,7 @@
 //! `fescycle inertia` (thesis eq. 5.3, Appendix B) through the packaged fes_bike FMU.
 
 // The core's test helpers (one copy for the three crates).
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 
 use fescycle_experiments::inertia::{self, parse_grid, Position, Request};
 use std::path::Path;

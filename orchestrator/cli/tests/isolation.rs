@@ -2,10 +2,8 @@
 //! "process"`): the command ends with an error naming the FMU and the signal, never by the
 //! signal itself, and leaves no temporary folder.
 
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
-#[path = "../../../fmi2-import/tests/common/rezip.rs"]
-mod rezip;
+use crate::common;
+use crate::rezip;
 use std::path::Path;
 use std::process::Command;
 

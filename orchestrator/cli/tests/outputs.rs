@@ -3,8 +3,7 @@
 //! concurrent runs into one folder never leave a truncated table.
 
 #![allow(clippy::result_large_err)]
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 use fescycle::TomlFile;
 use std::path::Path;
 use std::process::Command;

@@ -5,8 +5,7 @@
 //! `cargo xtask results --scenarios-only` (or `cargo xtask results`) rewrites it.
 
 #![allow(clippy::result_large_err)]
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 use common::*;
 use fescycle_experiments::results::{self, Options, Spec};
 

@@ -5,8 +5,7 @@
 
 #![allow(clippy::result_large_err)]
 // The core's test helpers (one copy for the three crates).
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};

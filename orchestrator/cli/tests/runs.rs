@@ -3,8 +3,7 @@
 
 #![allow(clippy::result_large_err)]
 // The core's test helpers (one copy for the three crates).
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 use fescycle::TomlFile;
 use common::*;
 use fescycle::system::{RunControl, System};

@@ -2,9 +2,8 @@
 //! is wrong, naming the variable and the value.
 
 #![allow(clippy::result_large_err)]
-mod common;
-#[path = "../../../fmi2-import/tests/common/rezip.rs"]
-mod rezip;
+use crate::common;
+use crate::rezip;
 use common::*;
 use std::path::Path;
 

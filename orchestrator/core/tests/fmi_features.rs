@@ -7,9 +7,8 @@
 //! needsExecutionTool warning. `tests/python/test_feature_probe.py` compares the same runs
 //! with FMPy.
 
-mod common;
-#[path = "../../../fmi2-import/tests/common/rezip.rs"]
-mod rezip;
+use crate::common;
+use crate::rezip;
 
 use fescycle::TomlFile;
 use common::{scenario_in, test_fmu_dir, Memory};

@@ -4,7 +4,7 @@
 //! error naming the input.
 
 #[allow(dead_code)]
-mod common;
+use crate::common;
 use common::*;
 use fescycle::scenario::{Scenario, VarRef};
 use fescycle::system::System;

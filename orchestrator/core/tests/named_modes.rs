@@ -5,7 +5,7 @@
 //! that is not an item is refused before anything runs, with the items listed.
 
 #[allow(dead_code)]
-mod common;
+use crate::common;
 use fescycle::TomlFile;
 use common::*;
 use fescycle::scenario::Scenario;

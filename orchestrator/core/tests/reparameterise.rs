@@ -4,7 +4,7 @@
 //! value is refused with the message a build gives and leaves the system as it was.
 
 #[allow(dead_code)]
-mod common;
+use crate::common;
 use fescycle::TomlFile;
 use common::*;
 use fescycle::scenario::Scenario;

@@ -4,7 +4,7 @@
 //! the change is intended, `cargo xtask digests` records the new ones, and the diff of that
 //! file is part of the change.
 
-mod common;
+use crate::common;
 
 use fescycle::TomlFile;
 use fescycle::run::{run, RunOptions};

@@ -3,7 +3,7 @@
 //! Strings, state start values, input tables); every kind of bad SSP gives one message naming
 //! the file, the line and the element.
 
-mod common;
+use crate::common;
 
 use fescycle::TomlFile;
 use common::{fmu_dir, test_fmu_dir, Memory};

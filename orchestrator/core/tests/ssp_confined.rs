@@ -5,9 +5,8 @@
 //! link inside the archive is refused when unpacking. Each archive is built here from the
 //! packaged FMUs (ch4.5.2 exported).
 
-mod common;
-#[path = "../../../fmi2-import/tests/common/rezip.rs"]
-mod rezip;
+use crate::common;
+use crate::rezip;
 
 use fescycle::TomlFile;
 use common::fmu_dir;

@@ -3,8 +3,7 @@
 //! (eq. 2.6 at the recorded stimulus count X and mean burst pulse width Y).
 
 // The core's test helpers (one copy for the three crates).
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 
 use common::*;
 use fescycle_experiments::fit as fd;

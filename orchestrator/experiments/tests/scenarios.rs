@@ -3,8 +3,7 @@
 //! and the trends the thesis reports hold in our runs.
 
 // The core's test helpers (one copy for the three crates).
-#[path = "../../core/tests/common/mod.rs"]
-mod common;
+use crate::common;
 
 use fescycle::TomlFile;
 use common::{fmu_dir, run_memory};
