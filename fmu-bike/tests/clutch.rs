@@ -1,8 +1,7 @@
 //! Clutch and gear: rigid lock (momentum, loss formula), friction capacity, the
 //! electromagnetic clutch's pull-in and release times and capacity, gear ratio.
 
-mod common;
-use common::*;
+use crate::common::*;
 use fmi2_export::Status;
 use fmu_bike::fmu::vr;
 

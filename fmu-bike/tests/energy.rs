@@ -1,7 +1,6 @@
 //! Energy audit: conservative free motion, and the full balance with every loss on.
 
-mod common;
-use common::*;
+use crate::common::*;
 use fmi2_export::Status;
 use fmu_bike::fmu::vr;
 

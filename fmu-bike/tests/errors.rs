@@ -2,8 +2,7 @@
 //! declared range or items at the call that sets it, a rule across parameters at
 //! initialisation); fmi2Reset recovers.
 
-mod common;
-use common::*;
+use crate::common::*;
 use fmi2_export::{Instance, Status};
 use fmu_bike::fmu::{vr, BikeFmu, VARIABLES};
 

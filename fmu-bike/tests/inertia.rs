@@ -3,8 +3,7 @@
 //! Compared with `tests/data/crank_inertia_x0.70_y0.00.csv`, the thesis's I(theta) at the crank
 //! position (0.70, 0.00) m (thesis Appendix B, Table B.3).
 
-mod common;
-use common::*;
+use crate::common::*;
 use fmi2_export::{Instance, Status};
 use fmu_bike::fmu::{vr, BikeFmu};
 

@@ -1,7 +1,6 @@
 //! Integrator order, exact handling of non-multiple communication steps, drive mode.
 
-mod common;
-use common::*;
+use crate::common::*;
 use fmi2_export::Status;
 use fmu_bike::fmu::vr;
 use fmu_bike::kinematics::{Geometry, LegKinematics};

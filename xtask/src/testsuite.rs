@@ -9,16 +9,20 @@
 //! 3. `cargo test --release --workspace --exclude conformance` (unit, physics, FMU-level and
 //!    system tests; the release profile the FMUs and `fescycle` were built with, so nothing
 //!    compiles twice);
-//! 4. `cargo test --release -p conformance`: the FMUs through the `fmi` crate, with bindgen
+//! 4. the Python package's wheel, built by maturin (`cargo xtask wheel`, the tree compiled
+//!    above) and installed in the venv;
+//! 5. `cargo test --release -p conformance`: the FMUs through the `fmi` crate, with bindgen
 //!    pointed at libclang: an existing `LIBCLANG_PATH`, else the wheel's library, with the C
 //!    compiler's own `stddef.h` directory added since the wheel ships no clang resource
-//!    headers;
-//! 5. the Python tests in `tests/python` (FMPy and libcosim as independent importers and
+//!    headers. It compiles and runs beside steps 6 and 7 (which take no cargo lock and,
+//!    between waits, mostly one core) and its output is printed after them;
+//! 6. the Python tests in `tests/python` (FMPy and libcosim as independent importers and
 //!    masters);
-//! 6. the Python package: the wheel built by maturin (`cargo xtask wheel`), installed in the
-//!    venv, and `python/tests` run against it (runs and batches beside the command line's,
-//!    the Dask driver and the pymoo problem on a 2-worker LocalCluster, the Gymnasium
+//! 7. `python/tests` against the installed wheel (runs and batches beside the command
+//!    line's, the Dask driver and the pymoo problem on a 2-worker LocalCluster, the Gymnasium
 //!    environments, the typed stubs, every Python block of the READMEs).
+//!
+//! With `--no-python` steps 4, 6 and 7 are left out and step 5 runs on its own.
 //!
 //! Every step runs even when an earlier one fails; the exit code is non-zero if any failed.
 
@@ -117,10 +121,18 @@ pub fn run(python_tests: bool) -> Result<(), String> {
     for (k, v) in libclang_env(&python) {
         conformance.env(k, v);
     }
-    if !step("cargo test --release -p conformance (the fmi crate as importer)", &mut conformance) {
-        failures.push("conformance");
-    }
-    if python_tests {
+    const CONFORMANCE: &str = "cargo test --release -p conformance (the fmi crate as importer)";
+    if !python_tests {
+        if !step(CONFORMANCE, &mut conformance) {
+            failures.push("conformance");
+        }
+    } else {
+        // The wheel first (maturin's cargo build takes the target directory's lock), then the
+        // conformance crate compiles (about 2 min of 2 cores) while the Python tests, mostly one
+        // core and waits, run beside it; its output is printed when both are done.
+        let wheel = crate::wheel::build(&python, false).and_then(|whl| crate::wheel::install(&python, &whl));
+        eprintln!("==> {CONFORMANCE}: started beside the Python tests, its output follows them");
+        let conformance = std::thread::spawn(move || conformance.output());
         let mut py = Command::new(&python);
         py.current_dir(root())
             .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
@@ -128,10 +140,10 @@ pub fn run(python_tests: bool) -> Result<(), String> {
         if !step("pytest tests/python (FMPy)", &mut py) {
             failures.push("pytest");
         }
-        // The Python package: build the wheel (maturin, the tree compiled above), install it
-        // in the venv, test it as a user would have it (its own packaged FMUs and data:
-        // FES_FMU_DIR is not passed).
-        match crate::wheel::build(&python, false).and_then(|whl| crate::wheel::install(&python, &whl)) {
+        // The Python package, tested as a user would have it: the wheel built by maturin (the
+        // tree compiled above), installed in the venv, with its own packaged FMUs and data
+        // (FES_FMU_DIR is not passed).
+        match wheel {
             Ok(()) => {
                 let mut pkg = Command::new(&python);
                 pkg.current_dir(root())
@@ -147,6 +159,26 @@ pub fn run(python_tests: bool) -> Result<(), String> {
             Err(e) => {
                 eprintln!("==> the fescycle wheel: {e}");
                 failures.push("wheel");
+            }
+        }
+        eprintln!("==> {CONFORMANCE}");
+        match conformance.join() {
+            Ok(Ok(out)) => {
+                use std::io::Write;
+                let _ = std::io::stderr().write_all(&out.stderr);
+                let _ = std::io::stdout().write_all(&out.stdout);
+                if !out.status.success() {
+                    eprintln!("==> {CONFORMANCE}: FAILED ({})", out.status);
+                    failures.push("conformance");
+                }
+            }
+            Ok(Err(e)) => {
+                eprintln!("==> {CONFORMANCE}: cannot start: {e}");
+                failures.push("conformance");
+            }
+            Err(_) => {
+                eprintln!("==> {CONFORMANCE}: its thread panicked");
+                failures.push("conformance");
             }
         }
     }

@@ -1,0 +1,7 @@
+//! The crate's integration tests as one test binary: every release-profile test binary
+//! links the whole dependency tree again (about 15 s of CPU each), so the test files are
+//! modules of this one (their tests run in parallel as before).
+
+mod fmu;
+mod isometric;
+mod model_description;
