@@ -57,12 +57,25 @@ pub fn enabled() -> bool {
 /// The probe's time limit: [`TIMEOUT_ENV`] in seconds (a positive number), else
 /// [`DEFAULT_TIMEOUT`].
 pub fn timeout() -> Duration {
-    std::env::var(TIMEOUT_ENV)
+    seconds_in(TIMEOUT_ENV).unwrap_or(DEFAULT_TIMEOUT)
+}
+
+/// Environment variable with the time limit, in seconds, of each call to an FMU instance run
+/// in a worker process (`isolation = "process"`); unset: no limit.
+pub const CALL_TIMEOUT_ENV: &str = "FESCYCLE_CALL_TIMEOUT";
+
+/// The limit of each call to an isolated instance: [`CALL_TIMEOUT_ENV`], else none.
+pub fn call_timeout() -> Option<Duration> {
+    seconds_in(CALL_TIMEOUT_ENV)
+}
+
+/// A positive number of seconds (below 1e6) in the environment variable `var`.
+fn seconds_in(var: &str) -> Option<Duration> {
+    std::env::var(var)
         .ok()
         .and_then(|v| v.trim().parse::<f64>().ok())
         .filter(|s| s.is_finite() && *s > 0.0 && *s < 1e6)
         .map(Duration::from_secs_f64)
-        .unwrap_or(DEFAULT_TIMEOUT)
 }
 
 /// The worker program: [`WORKER_ENV`] if set (it must exist), else `fescycle-fmu-worker`

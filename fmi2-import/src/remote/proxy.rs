@@ -4,13 +4,13 @@
 use super::{read_frame, static_function, write_frame_unflushed, Request, Response, WireError};
 use crate::error::{Error, LogLines, Result};
 use crate::log::LogLine;
-use crate::probe::{describe_exit, wait_timeout, worker_program, NO_PROBE_ENV};
+use crate::probe::{call_timeout, describe_exit, wait_timeout, worker_program, CALL_TIMEOUT_ENV, NO_PROBE_ENV};
 use crate::{Slave, Status};
 use std::collections::VecDeque;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// One FMU instance running in its own worker process (`fescycle-fmu-worker serve`).
 pub struct RemoteInstance {
@@ -36,6 +36,9 @@ pub struct RemoteInstance {
     dead: Option<String>,
     /// The worker's temporary folder (its extracted FMU): removed here, even after a crash.
     dir: Option<tempfile::TempDir>,
+    /// How long a call may wait for its answer ([`CALL_TIMEOUT_ENV`]); `None`: as long as it
+    /// takes.
+    timeout: Option<Duration>,
 }
 
 impl RemoteInstance {
@@ -74,6 +77,7 @@ impl RemoteInstance {
             rbuf: Vec::new(),
             dead: None,
             dir: Some(dir),
+            timeout: call_timeout(),
         };
         match r.receive("fmi2Instantiate", None)? {
             Response::Status(_) => Ok(r),
@@ -196,6 +200,11 @@ impl RemoteInstance {
     }
 
     fn receive(&mut self, function: &'static str, time: Option<f64>) -> Result<Response> {
+        if let Some(limit) = self.timeout {
+            if self.from.buffer().is_empty() && !answers_within(self.from.get_ref(), limit) {
+                return Err(self.hung(function, time, limit));
+            }
+        }
         match read_frame(&mut self.from, &mut self.rbuf) {
             Ok(true) => {}
             _ => return Err(self.death(function, time)),
@@ -219,6 +228,17 @@ impl RemoteInstance {
             }
         };
         let how = how.replace(" before finishing", "");
+        self.dead = Some(how.clone());
+        self.dir = None;
+        self.died(how, function, time)
+    }
+
+    /// The worker did not answer within `limit`: killed, and every later call fails the same way.
+    fn hung(&mut self, function: &'static str, time: Option<f64>, limit: Duration) -> Error {
+        self.to = None;
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let how = format!("did not answer within {} s ({CALL_TIMEOUT_ENV}) and was killed", limit.as_secs_f64());
         self.dead = Some(how.clone());
         self.dir = None;
         self.died(how, function, time)
@@ -417,4 +437,33 @@ impl Drop for RemoteInstance {
         }
         self.dir = None;
     }
+}
+
+/// Whether the worker's pipe has something to read (an answer, or its end) within `limit`.
+#[cfg(unix)]
+fn answers_within(pipe: &ChildStdout, limit: Duration) -> bool {
+    use std::os::fd::AsRawFd;
+    let deadline = Instant::now() + limit;
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        let ms = left.as_micros().div_ceil(1000).min(i32::MAX as u128) as libc::c_int;
+        let mut fd = libc::pollfd { fd: pipe.as_raw_fd(), events: libc::POLLIN, revents: 0 };
+        // SAFETY: one valid pollfd, alive for the duration of the call.
+        let n = unsafe { libc::poll(&mut fd, 1, ms) };
+        if n > 0 {
+            return true;
+        }
+        if n < 0 && std::io::Error::last_os_error().kind() != std::io::ErrorKind::Interrupted {
+            return true; // the read that follows says what is wrong with the pipe
+        }
+        if n == 0 && Instant::now() >= deadline {
+            return false;
+        }
+    }
+}
+
+/// Without poll(2), no limit (the worker serves on Unix only).
+#[cfg(not(unix))]
+fn answers_within(_pipe: &ChildStdout, _limit: Duration) -> bool {
+    true
 }

@@ -1,6 +1,7 @@
 //! `isolation = "process"`: an FMU instance in a worker process of its own. Runs give the
 //! same rows as in process; an FMU that aborts mid-run ends the run with status "failed",
-//! the rows so far kept in results.csv and an error naming the FMU and the signal.
+//! the rows so far kept in results.csv and an error naming the FMU and the signal; one that
+//! hangs, under `FESCYCLE_CALL_TIMEOUT`, the same with the limit named.
 
 mod common;
 
@@ -59,6 +60,23 @@ fn an_isolated_fmu_runs_as_in_process_and_its_crash_ends_the_run_with_its_rows()
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows.len(), 1 + 5, "the header and the rows of t = 0, 0.1, .., 0.4 s:\n{csv}");
     assert_eq!(rows, full.lines().take(rows.len()).collect::<Vec<_>>(), "the rows so far, as in process");
+
+    // An FMU that stops answering mid-run, under FESCYCLE_CALL_TIMEOUT: killed, the run ends
+    // as after a crash, and no limit set means none (a slow FMU is not cut off).
+    std::env::set_var("FEATURE_PROBE_HANG_AT", "0.5");
+    std::env::set_var("FESCYCLE_CALL_TIMEOUT", "0.5");
+    let out = dir.path().join("hang");
+    let e = run(&scenario(dir.path(), "isolation = \"process\""), &opts(&out), None, &()).unwrap_err().to_string();
+    std::env::remove_var("FEATURE_PROBE_HANG_AT");
+    std::env::remove_var("FESCYCLE_CALL_TIMEOUT");
+    assert!(
+        e.contains("feature_probe.fmu, isolation = \"process\"): its process did not answer within 0.5 s (FESCYCLE_CALL_TIMEOUT) and was killed during fmi2DoStep at t = 0.4 s"),
+        "{e}"
+    );
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed", "{summary}");
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(csv.lines().collect::<Vec<_>>(), full.lines().take(6).collect::<Vec<_>>(), "the rows of t = 0, .., 0.4 s");
 
     // The FMU's own errors come back as from an instance loaded here, with its log; a set
     // call's error (answered with the next call) names the set function.

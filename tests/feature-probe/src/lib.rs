@@ -20,8 +20,9 @@
 //!
 //! For the master's crash tests (issue 23), the environment variable
 //! `FEATURE_PROBE_ABORT_AT` (seconds) makes the first step that reaches that time abort the
-//! process (`abort()`, SIGABRT), as a faulty FMU's library would crash: read when the
-//! instance is initialised, unset in any normal use.
+//! process (`abort()`, SIGABRT), as a faulty FMU's library would crash, and
+//! `FEATURE_PROBE_HANG_AT` makes it never return (as a library stuck in a loop): read when
+//! the instance is initialised, unset in any normal use.
 
 use fmi2_export::{Context, EnumerationType, Model, Modes, Start, Values, Variable};
 use serde::{Deserialize, Serialize};
@@ -115,6 +116,9 @@ pub struct FeatureProbe {
     /// `FEATURE_PROBE_ABORT_AT`: the time at which a step aborts the process (tests only).
     #[serde(skip)]
     abort_at: Option<f64>,
+    /// `FEATURE_PROBE_HANG_AT`: the time at which a step never returns (tests only).
+    #[serde(skip)]
+    hang_at: Option<f64>,
 }
 
 impl FeatureProbe {
@@ -151,13 +155,15 @@ impl Model for FeatureProbe {
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {
-        FeatureProbe { params: Params::default(), steps: 0, abort_at: None }
+        FeatureProbe { params: Params::default(), steps: 0, abort_at: None, hang_at: None }
     }
 
     fn initialize(&mut self, values: &mut Values, _start_time: f64, _ctx: &mut Context) -> Result<(), String> {
         self.params = read_parameters(values).map_err(|e| e.join("; "))?;
         self.steps = 0;
-        self.abort_at = std::env::var("FEATURE_PROBE_ABORT_AT").ok().and_then(|v| v.trim().parse().ok());
+        let time = |var: &str| std::env::var(var).ok().and_then(|v| v.trim().parse().ok());
+        self.abort_at = time("FEATURE_PROBE_ABORT_AT");
+        self.hang_at = time("FEATURE_PROBE_HANG_AT");
         self.outputs(values)
     }
 
@@ -174,6 +180,9 @@ impl Model for FeatureProbe {
         let end = t + h;
         if self.abort_at.is_some_and(|a| end >= a) {
             std::process::abort();
+        }
+        while self.hang_at.is_some_and(|a| end >= a) {
+            std::thread::sleep(std::time::Duration::from_secs(1));
         }
         if end >= p.stop_at - 1e-9 * p.stop_at.abs().max(1.0) {
             ctx.request_termination(format!("stop_at = {} s reached", fmi2_export::Num(p.stop_at)));
