@@ -273,15 +273,20 @@ def _completed(client: Client, task, chunks: list, retries: int, key: str, **kwa
 
 def _typed(table: pd.DataFrame) -> pd.DataFrame:
     """Numeric columns as numbers (empty cells NaN); text columns (error, status, values with
-    units) as they are."""
+    units) as given: a cell written with an apostrophe for spreadsheets (``'=x``) is ``=x``."""
     import pandas as pd
+
+    from ._api import _unguard
 
     for c in table.columns:
         if c in ("status", "error"):
+            table[c] = table[c].map(_unguard)
             continue
         conv = pd.to_numeric(table[c].replace("", float("nan")), errors="coerce")
         if conv.notna().sum() == (table[c] != "").sum():
             table[c] = conv
+        else:
+            table[c] = table[c].map(_unguard)
     return table
 
 

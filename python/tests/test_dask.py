@@ -185,3 +185,13 @@ def test_sweep_and_problem_progress_report_and_turn_off(client, capsys):
         minimize(p, NSGA2(pop_size=4, n_offsprings=4), ("n_gen", 1), seed=1, verbose=False)
     fd.evaluate_population("ch6.3-nsga2", [[v[1] for v in p.native.variables]], client, progress=False)
     assert capsys.readouterr().err == ""
+
+
+def test_cells_guarded_for_spreadsheets_read_back_as_given():
+    import pandas as pd
+
+    raw = pd.DataFrame(
+        {"point": ["0"], "p.label": ["'=HYPERLINK(1)"], "status": ["failed"], "error": ["'-x failed"], "m": ["-1.5"]}, dtype=str
+    )
+    t = fd._typed(raw)
+    assert t["p.label"][0] == "=HYPERLINK(1)" and t["error"][0] == "-x failed" and t["m"][0] == -1.5

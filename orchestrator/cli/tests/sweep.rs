@@ -301,3 +301,25 @@ fn the_long_sessions_hold_30_to_40_rpm() {
     .unwrap();
     assert!(f.iter().all(|p| p.is_file()) && f.len() == 2);
 }
+
+#[test]
+fn text_cells_a_spreadsheet_would_evaluate_are_guarded_and_a_rerun_still_resumes() {
+    use fescycle_experiments::sweep::{run_sweep, SweepOptions};
+    // feature_probe's String parameter `label`, swept over a formula and plain text
+    let d = tempfile::tempdir().unwrap();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/feature-probe/scenario");
+    std::fs::copy(src.join("inputs.csv"), d.path().join("inputs.csv")).unwrap();
+    std::fs::copy(src.join("probe.toml"), d.path().join("probe.toml")).unwrap();
+    let exp = d.path().join("labels.toml");
+    std::fs::write(&exp, "base = \"probe.toml\"\n[sweep.parameters]\n\"p.label\" = { values = [\"=HYPERLINK(1)\", \"P\"] }\n").unwrap();
+    let e = Experiment::from_file(&exp).unwrap();
+    let b = BuildOptions { fmu_dir: common::test_fmu_dir(), monolithic: false, metrics: false };
+    let opts = SweepOptions { out: d.path().join("out"), jobs: Some(1), build: b, keep_runs: false };
+    let s = run_sweep(&e, &opts, None, &()).unwrap();
+    assert_eq!((s.ran, s.failed), (2, 0));
+    let mut cells: Vec<String> = data_rows(&s.table).iter().map(|r| r[1].clone()).collect();
+    cells.sort();
+    assert_eq!(cells, ["'=HYPERLINK(1)", "P"], "the formula as text, for spreadsheets");
+    let again = run_sweep(&e, &opts, None, &()).unwrap();
+    assert_eq!((again.skipped, again.ran), (2, 0), "both points found in the table");
+}

@@ -8,6 +8,8 @@
 //! are the values as written), `status` (`completed` or `failed`), `error` (the message of a
 //! failed point, e.g. the FMU's own log lines for an unreachable crank position), `wall_time_s`,
 //! then every metric of [`experiment::metric_columns`] (empty when a run does not produce it).
+//! Text cells a spreadsheet would evaluate (starting with `= + - @`) get an apostrophe, as in
+//! batch tables ([`experiment::guard_cell`]).
 //!
 //! **Resuming.** A rerun with the same `--out` reads the table, keeps its rows untouched and
 //! runs only the points whose parameter values are not in it yet (a failed point counts as
@@ -19,7 +21,7 @@
 //! The command line draws the figures from the table when the sweep is done.
 
 use crate::eval::{evaluate_streamed, Evaluator, Outcome, Summary, Worker};
-use crate::experiment::{self, number_cell, Experiment, Kind, OptimizeSpec, Point, SweepSpec};
+use crate::experiment::{self, guard_cell, number_cell, Experiment, Kind, OptimizeSpec, Point, SweepSpec};
 use fescycle::values::Override;
 use fescycle::progress::Progress;
 use fescycle::system::BuildOptions;
@@ -113,7 +115,7 @@ pub fn row(point: &Point, o: &Outcome, metric_cols: &[String], tuned: Option<&Tu
     let mut r = vec![point.index.to_string()];
     r.extend(point.cells());
     r.push(o.status().to_string());
-    r.push(o.error.clone().unwrap_or_default());
+    r.push(o.error.as_deref().map(|e| guard_cell(e).into_owned()).unwrap_or_default());
     r.push(format!("{:.4}", o.wall_time_s));
     for m in metric_cols {
         r.push(o.metrics.get(m).map(|x| number_cell(*x)).unwrap_or_default());

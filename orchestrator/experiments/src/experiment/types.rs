@@ -109,9 +109,11 @@ pub struct Point {
 }
 
 impl Point {
-    /// The cells identifying this point in the table.
+    /// The cells identifying this point, as the table holds them: a text value that a
+    /// spreadsheet would read as a formula guarded ([`guard_cell`]), so a resumed sweep
+    /// compares a table's cells with these as they are.
     pub fn cells(&self) -> Vec<String> {
-        self.settings.iter().map(|s| value_cell(&s.value)).collect()
+        self.settings.iter().map(|s| guard_cell(&value_cell(&s.value)).into_owned()).collect()
     }
 }
 
