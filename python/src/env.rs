@@ -98,7 +98,7 @@ fn var_ref(s: &Scenario, name: &str, what: &str, k: usize) -> PyResult<VarRef> {
 impl VecEnv {
     /// The scenario's parameters with `overrides` (`instance.variable` -> value) applied.
     fn parameters_with(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Vec<Override>> {
-        let settings = settings_from(&self.scenario, overrides, "<reset overrides>")?;
+        let settings = settings_from(&self.scenario, overrides, "<reset overrides>", None)?;
         if let Some(st) = settings.iter().find(|st| self.scenario.external.iter().any(|a| a.is(&st.target))) {
             return Err(err(format!("reset overrides: {} is an action; set it through step()", st.target)));
         }

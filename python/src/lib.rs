@@ -25,7 +25,7 @@ use fescycle::progress::Progress;
 use fescycle::run::{run_system, RunOptions};
 use fescycle::scenario::Scenario;
 use fescycle::values::{clip, clip_to, Override, ParamValue};
-use fescycle::system::{BuildOptions, System};
+use fescycle::system::{BuildOptions, Catalogue, System};
 use fescycle_experiments::batch::{self, BatchOptions};
 use fescycle_experiments::eval::{Evaluator, Outcome, Worker};
 use fescycle_experiments::experiment::{self, Experiment, Kind, OptimizeSpec, Point, SweepSpec};
@@ -206,26 +206,34 @@ fn load_scenario(scenario: &str) -> fescycle::Result<Scenario> {
 
 /// `overrides` (`instance.variable` -> value) read and resolved against `scenario` as
 /// overrides ([`Scenario::override_of`]); `origin` names them in messages (`<overrides>`).
-fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &str) -> PyResult<Vec<Override>> {
+/// With `models`, each variable is checked as it is read: the first unknown name of a
+/// million is an error at once.
+fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &str, models: Option<&Catalogue>) -> PyResult<Vec<Override>> {
     let mut settings = Vec::with_capacity(overrides.len());
     for (k, v) in overrides.iter() {
         let name: String = k.extract().map_err(|_| PyTypeError::new_err("override names must be strings \"instance.variable\""))?;
         let value = param_value(&name, &v)?;
         let at = fescycle::Location { file: PathBuf::from(origin), line: 0, key: clip_to(&name, 200).into_owned() };
-        settings.push(scenario.override_of(&name, value, at).map_err(err)?);
+        let o = scenario.override_of(&name, value, at).map_err(err)?;
+        if let Some(m) = models {
+            m.check(scenario, &o.target).map_err(err)?;
+        }
+        settings.push(o);
     }
     Ok(settings)
 }
 
-/// The scenario with `overrides` (`instance.variable` -> value) and `stop_time` applied.
-fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>) -> PyResult<Scenario> {
+/// The scenario with `overrides` (`instance.variable` -> value) and `stop_time` applied, and
+/// its models, open until dropped (so the build that follows reuses them).
+fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>, build: &BuildOptions) -> PyResult<(Scenario, Catalogue)> {
     let mut s = load_scenario(scenario).map_err(err)?;
-    let settings = settings_from(&s, overrides, "<overrides>")?;
+    let models = Catalogue::of(&s, build).map_err(err)?;
+    let settings = settings_from(&s, overrides, "<overrides>", Some(&models))?;
     fescycle::values::apply(&mut s.parameters, settings); // moved in, not copied
     if let Some(t) = stop_time {
         s.set_stop_time(t).map_err(err)?;
     }
-    Ok(s)
+    Ok((s, models))
 }
 
 /// An output folder's lock ([`fescycle::lock::OutputLock`]) handed to Python: held until
@@ -256,8 +264,8 @@ fn run(
     stop_time: Option<f64>,
     fmu_dir: Option<PathBuf>,
 ) -> PyResult<(String, OutputLock)> {
-    let s = scenario_with(scenario, overrides, stop_time)?;
     let build = build_options(fmu_dir);
+    let (s, _models) = scenario_with(scenario, overrides, stop_time, &build)?;
     let r = interruptible(py, |stop| {
         let mut system = System::build(&s, &build)?;
         let opts = RunOptions { out_dir, build: build.clone() };
@@ -272,8 +280,8 @@ fn run(
 #[pyfunction]
 #[pyo3(signature = (scenario, overrides, stop_time=None, fmu_dir=None))]
 fn validate(py: Python<'_>, scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>, fmu_dir: Option<PathBuf>) -> PyResult<()> {
-    let s = scenario_with(scenario, overrides, stop_time)?;
     let build = build_options(fmu_dir);
+    let (s, _models) = scenario_with(scenario, overrides, stop_time, &build)?;
     py.detach(|| System::build(&s, &build).map(|_| ())).map_err(err)
 }
 

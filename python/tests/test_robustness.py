@@ -45,14 +45,19 @@ def test_concurrent_runs_into_one_out_dir_each_complete_or_raise(tmp_path):
     assert len(fescycle.run("ch4.5.2", stop_time=2.0, out_dir=out).data) == 401
 
 
-def test_200k_unknown_overrides_name_the_first_at_once():
-    # the old code took 0.83 s for 16k (a pass over the list per override): 2 minutes for these
-    overrides = {f"bike.nope{k}": 1.0 for k in range(200_000)}
+def test_a_million_unknown_overrides_name_the_first_at_once():
+    # The first code took 0.83 s for 16k (a pass over the list per override), hours for these;
+    # each name is checked against the models as it is read (system::Catalogue), so the
+    # first is the error before the rest are parsed (about 0.8 s, all of it Python's
+    # keyword arguments). The bound is a hang guard, not a timing claim.
+    overrides = {f"bike.nope{k}": 1.0 for k in range(1_000_000)}
     t0 = time.perf_counter()
     with pytest.raises(FescycleError, match=r"key `bike.nope0`: unknown variable 'nope0' of instance 'bike'"):
         fescycle.validate("ch4.5.2", **overrides)
+    with pytest.raises(FescycleError, match=r"key `bike.nope0`: unknown variable 'nope0' of instance 'bike'"):
+        fescycle.run("ch4.5.2", stop_time=0.1, **overrides)
     dt = time.perf_counter() - t0
-    assert dt < 5.0, f"{dt:.1f} s"
+    assert dt < 20.0, f"{dt:.1f} s"
 
 
 def test_values_in_messages_are_clipped_and_numbers_named_as_written():

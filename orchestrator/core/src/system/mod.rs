@@ -55,6 +55,7 @@ use std::time::Duration;
 use table::Table;
 
 pub use crate::scenario::{Initialization, TimeGrid};
+pub use models::Catalogue;
 
 /// How to build a system.
 #[derive(Clone, Debug, Default)]

@@ -104,6 +104,24 @@ impl Models {
     }
 }
 
+/// The variables of a scenario's models, to check `instance.variable` names as a program
+/// hands them over, before a system is built: of a million overrides the first unknown name
+/// is an error at once, not after every one was read. Held, it keeps the FMUs open, so a
+/// [`super::System::build`] of the same scenario meanwhile reuses them.
+pub struct Catalogue(Models);
+
+impl Catalogue {
+    /// Open (or read the modelDescription of) every instance's model, as the build does.
+    pub fn of(scenario: &Scenario, opts: &BuildOptions) -> Result<Catalogue> {
+        Models::resolve(scenario, opts).map(Catalogue)
+    }
+
+    /// `r` names a variable of its instance's model; the error is the one the build gives.
+    pub fn check(&self, scenario: &Scenario, r: &VarRef) -> Result<()> {
+        self.0.find(scenario, r).map(|_| ())
+    }
+}
+
 /// An FMU archive opened once per process while any system uses it: systems built from the
 /// same file (unchanged since: same length and modification time) share its extracted folder
 /// and loaded library, each with its own instances (our FMUs and FMI 2.0 allow several
