@@ -227,7 +227,8 @@ fn settings_from(scenario: &Scenario, overrides: &Bound<'_, PyDict>, origin: &st
 /// its models, open until dropped (so the build that follows reuses them).
 fn scenario_with(scenario: &str, overrides: &Bound<'_, PyDict>, stop_time: Option<f64>, build: &BuildOptions) -> PyResult<(Scenario, Catalogue)> {
     let mut s = load_scenario(scenario).map_err(err)?;
-    let models = Catalogue::of(&s, build).map_err(err)?;
+    // opening the FMUs (unpack, probe) without the GIL, as the build does
+    let models = overrides.py().detach(|| Catalogue::of(&s, build)).map_err(err)?;
     let settings = settings_from(&s, overrides, "<overrides>", Some(&models))?;
     fescycle::values::apply(&mut s.parameters, settings); // moved in, not copied
     if let Some(t) = stop_time {

@@ -10,7 +10,7 @@ use std::collections::VecDeque;
 use std::io::{BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// One FMU instance running in its own worker process (`fescycle-fmu-worker serve`).
 pub struct RemoteInstance {
@@ -443,6 +443,7 @@ impl Drop for RemoteInstance {
 #[cfg(unix)]
 fn answers_within(pipe: &ChildStdout, limit: Duration) -> bool {
     use std::os::fd::AsRawFd;
+    use std::time::Instant;
     let deadline = Instant::now() + limit;
     loop {
         let left = deadline.saturating_duration_since(Instant::now());
