@@ -176,8 +176,19 @@ fn several_instances_of_one_fmu_are_independent() {
     assert!(m.rows.iter().any(|row| row[r] != row[l]));
 }
 
-/// Lines of a CSV file, checked: header + complete rows, times increasing by the step.
-fn check_csv_prefix(text: &str) -> usize {
+/// Lines of a CSV file, checked: header + complete rows, times increasing by the step. A
+/// killed run may end in a torn batch (see core's results.rs): with `torn_tail_ok`, a last
+/// line without its newline is allowed if it is the start of a row, and not counted.
+fn check_csv_prefix(text: &str, torn_tail_ok: bool) -> usize {
+    let text = match text.rfind('\n') {
+        Some(end) if torn_tail_ok && end + 1 < text.len() => {
+            let tail = &text[end + 1..];
+            let header_columns = text.lines().next().map_or(0, |h| h.split(',').count());
+            assert!(tail.split(',').count() <= header_columns && !tail.contains('\r'), "a torn tail that is no row's start: {tail:?}");
+            &text[..end + 1]
+        }
+        _ => text,
+    };
     let mut lines = text.lines();
     let header = lines.next().expect("a header");
     assert!(header.starts_with("time,bike.crank_angle"), "{header}");
@@ -226,10 +237,13 @@ fn a_killed_run_leaves_a_readable_csv_prefix() {
     child.kill().unwrap(); // SIGKILL: nothing runs after this
     child.wait().unwrap();
     let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    let rows = check_csv_prefix(&text);
+    let rows = check_csv_prefix(&text, true);
     assert!((1000..600_001).contains(&rows), "{rows}");
-    // Rows are written out whole, 100 at a time (0.5 s at 5 ms).
-    assert_eq!(rows % 100, 0, "{rows} rows");
+    // Rows are written out 100 at a time (0.5 s at 5 ms); only a kill during that write
+    // leaves part of a batch, ending in a torn line.
+    if text.ends_with('\n') {
+        assert_eq!(rows % 100, 0, "{rows} rows");
+    }
     // The summary written when the run started says so: a killed run is never "completed".
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "running");
@@ -254,7 +268,7 @@ fn an_interrupted_run_keeps_its_rows_and_says_so() {
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert!(stderr.contains("interrupted at t = "), "{stderr}");
     let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    let rows = check_csv_prefix(&text);
+    let rows = check_csv_prefix(&text, false);
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "interrupted");
     assert_eq!(summary["rows"].as_u64().unwrap() as usize, rows, "every recorded row is on disk");

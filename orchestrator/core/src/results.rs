@@ -7,7 +7,10 @@
 //!
 //! Rows are kept in a buffer and written out whole every `flush_rows` rows (by default half
 //! a second of simulated time), with the file's OS buffer in between: a run that is killed
-//! leaves every row written up to the last flush, each line complete.
+//! leaves every row written up to the last flush. A SIGKILL that lands during that write can
+//! cut it short (Linux stops a write to a file between pages on a fatal signal), so the file
+//! then ends in part of the batch and an unterminated line; a reader drops a last line without
+//! its newline, as a resumed sweep does with its table.
 
 use crate::error::{Error, Result};
 use crate::observe::{Column, Observer};
