@@ -32,7 +32,12 @@ use std::process::Command;
 
 fn step(name: &str, cmd: &mut Command) -> bool {
     eprintln!("==> {name}");
-    match cmd.status() {
+    passed(name, cmd.status())
+}
+
+/// Whether a step's command succeeded; says why not.
+fn passed(name: &str, status: std::io::Result<std::process::ExitStatus>) -> bool {
+    match status {
         Ok(s) if s.success() => true,
         Ok(s) => {
             eprintln!("==> {name}: FAILED ({s})");
@@ -162,24 +167,23 @@ pub fn run(python_tests: bool) -> Result<(), String> {
             }
         }
         eprintln!("==> {CONFORMANCE}");
-        match conformance.join() {
-            Ok(Ok(out)) => {
-                use std::io::Write;
-                let _ = std::io::stderr().write_all(&out.stderr);
-                let _ = std::io::stdout().write_all(&out.stdout);
-                if !out.status.success() {
-                    eprintln!("==> {CONFORMANCE}: FAILED ({})", out.status);
-                    failures.push("conformance");
-                }
-            }
-            Ok(Err(e)) => {
-                eprintln!("==> {CONFORMANCE}: cannot start: {e}");
-                failures.push("conformance");
-            }
+        let ok = match conformance.join() {
+            Ok(out) => passed(
+                CONFORMANCE,
+                out.map(|out| {
+                    use std::io::Write;
+                    let _ = std::io::stderr().write_all(&out.stderr);
+                    let _ = std::io::stdout().write_all(&out.stdout);
+                    out.status
+                }),
+            ),
             Err(_) => {
                 eprintln!("==> {CONFORMANCE}: its thread panicked");
-                failures.push("conformance");
+                false
             }
+        };
+        if !ok {
+            failures.push("conformance");
         }
     }
     if failures.is_empty() {

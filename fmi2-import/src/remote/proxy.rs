@@ -348,12 +348,7 @@ impl Slave for RemoteInstance {
         self.defer(&Request::SetString(vrs.into(), values.into()), "fmi2SetString")
     }
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
-        if self.recording_on && self.recording.real != vrs {
-            self.recording.real.clear();
-            self.recording.real.extend_from_slice(vrs);
-        }
-        if let Some(v) = self.prefetched.as_ref().filter(|_| self.plan.real == vrs && out.len() == vrs.len()) {
-            out.copy_from_slice(&v.0);
+        if reused(self.recording_on, &mut self.recording.real, &self.plan.real, self.prefetched.as_ref().map(|p| &p.0[..]), vrs, out) {
             return Ok(Status::Ok);
         }
         match self.call(&Request::GetReal(vrs.into()), "fmi2GetReal", None)? {
@@ -362,12 +357,7 @@ impl Slave for RemoteInstance {
         }
     }
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status> {
-        if self.recording_on && self.recording.int != vrs {
-            self.recording.int.clear();
-            self.recording.int.extend_from_slice(vrs);
-        }
-        if let Some(v) = self.prefetched.as_ref().filter(|_| self.plan.int == vrs && out.len() == vrs.len()) {
-            out.copy_from_slice(&v.1);
+        if reused(self.recording_on, &mut self.recording.int, &self.plan.int, self.prefetched.as_ref().map(|p| &p.1[..]), vrs, out) {
             return Ok(Status::Ok);
         }
         match self.call(&Request::GetInteger(vrs.into()), "fmi2GetInteger", None)? {
@@ -376,12 +366,7 @@ impl Slave for RemoteInstance {
         }
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status> {
-        if self.recording_on && self.recording.bool != vrs {
-            self.recording.bool.clear();
-            self.recording.bool.extend_from_slice(vrs);
-        }
-        if let Some(v) = self.prefetched.as_ref().filter(|_| self.plan.bool == vrs && out.len() == vrs.len()) {
-            out.copy_from_slice(&v.2);
+        if reused(self.recording_on, &mut self.recording.bool, &self.plan.bool, self.prefetched.as_ref().map(|p| &p.2[..]), vrs, out) {
             return Ok(Status::Ok);
         }
         match self.call(&Request::GetBoolean(vrs.into()), "fmi2GetBoolean", None)? {
@@ -436,6 +421,23 @@ impl Drop for RemoteInstance {
             let _ = self.child.wait();
         }
         self.dir = None;
+    }
+}
+
+/// A read after a step: its value references noted while `recording` (the reads to send with
+/// the next step), and answered from the values read with the step when it asks for the
+/// planned ones. Whether `out` was filled.
+fn reused<T: Copy>(recording: bool, noted: &mut Vec<u32>, plan: &[u32], prefetched: Option<&[T]>, vrs: &[u32], out: &mut [T]) -> bool {
+    if recording && noted.as_slice() != vrs {
+        noted.clear();
+        noted.extend_from_slice(vrs);
+    }
+    match prefetched {
+        Some(v) if plan == vrs && out.len() == vrs.len() && v.len() == out.len() => {
+            out.copy_from_slice(v);
+            true
+        }
+        _ => false,
     }
 }
 

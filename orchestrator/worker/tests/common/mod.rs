@@ -10,21 +10,21 @@ use std::path::{Path, PathBuf};
 /// The packaged FMUs ($FES_FMU_DIR or <workspace>/target/fmu); panics (the test fails) when
 /// `name` is missing.
 pub fn fmu(name: &str) -> PathBuf {
-    let dir = std::env::var_os("FES_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu"));
-    let f = dir.join(name);
-    assert!(f.is_file(), "{} is missing: run `cargo xtask package --tests`, or set FES_FMU_DIR", f.display());
-    f
+    packaged("FES_FMU_DIR", "fmu", name)
 }
 
 /// The packaged test FMUs ($FES_TEST_FMU_DIR or <workspace>/target/fmu-test).
 pub fn test_fmu(name: &str) -> PathBuf {
-    let dir = std::env::var_os("FES_TEST_FMU_DIR")
+    packaged("FES_TEST_FMU_DIR", "fmu-test", name)
+}
+
+/// `name` in the folder `$var`, else `<workspace>/target/<folder>`; it must exist.
+fn packaged(var: &str, folder: &str, name: &str) -> PathBuf {
+    let dir = std::env::var_os(var)
         .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu-test"));
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target").join(folder));
     let f = dir.join(name);
-    assert!(f.is_file(), "{} is missing: run `cargo xtask package --tests`, or set FES_TEST_FMU_DIR", f.display());
+    assert!(f.is_file(), "{} is missing: run `cargo xtask package --tests`, or set {var}", f.display());
     f
 }
 
