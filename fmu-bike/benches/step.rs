@@ -2,6 +2,7 @@
 //! set/get a master does each step), and of the bare physics step.
 
 use fmi2_export::{Instance, Status};
+use fmu_bike::crank_terms::{CrankTable, Kinematics};
 use fmu_bike::dynamics::{Inputs, Plant, PlantParams};
 use fmu_bike::fmu::{vr, BikeFmu};
 use std::hint::black_box;
@@ -57,21 +58,47 @@ fn do_step_friction(b: divan::Bencher) {
     bench_fmu(b, 1);
 }
 
-fn plant() -> Plant {
-    Plant::new(PlantParams { initial_crank_speed: 3.7, ..Default::default() }).unwrap()
+fn plant(kinematics: Kinematics) -> Plant {
+    Plant::new(PlantParams { initial_crank_speed: 3.7, kinematics, ..Default::default() }).unwrap()
 }
 
-#[divan::bench(name = "plant step 5 ms (physics only)")]
-fn plant_step(b: divan::Bencher) {
-    let plant = plant();
+fn plant_step(b: divan::Bencher, kinematics: Kinematics) {
+    let plant = plant(kinematics);
     let u = Inputs { right_knee_extension_torque: 10.0, ..Default::default() };
     b.with_inputs(|| plant.clone()).bench_local_refs(|p| p.step(black_box(0.005), &u));
 }
 
-#[divan::bench(name = "plant pose + derivatives (one evaluation)")]
-fn plant_eval(b: divan::Bencher) {
-    let plant = plant();
+#[divan::bench(name = "plant step 5 ms (physics only, kinematics tabulated)")]
+fn plant_step_tabulated(b: divan::Bencher) {
+    plant_step(b, Kinematics::Tabulated);
+}
+
+#[divan::bench(name = "plant step 5 ms (physics only, kinematics exact)")]
+fn plant_step_exact(b: divan::Bencher) {
+    plant_step(b, Kinematics::Exact);
+}
+
+fn plant_eval(b: divan::Bencher, kinematics: Kinematics) {
+    let plant = plant(kinematics);
     let u = Inputs { right_knee_extension_torque: 10.0, ..Default::default() };
     let x = plant.x;
     b.bench_local(|| black_box(plant.eval(black_box(&x), plant.clutch.coupling, 0.0, &u)));
+}
+
+#[divan::bench(name = "plant derivatives, one evaluation (kinematics tabulated)")]
+fn plant_eval_tabulated(b: divan::Bencher) {
+    plant_eval(b, Kinematics::Tabulated);
+}
+
+#[divan::bench(name = "plant derivatives, one evaluation (kinematics exact)")]
+fn plant_eval_exact(b: divan::Bencher) {
+    plant_eval(b, Kinematics::Exact);
+}
+
+#[divan::bench(name = "crank table built at initialisation (1024 exact poses)")]
+fn table_build(b: divan::Bencher) {
+    let g = fmu_bike::kinematics::Geometry::default();
+    let kin = fmu_bike::kinematics::LegKinematics::new(&g);
+    let passive = fmu_bike::passive::PassiveParams::default();
+    b.bench_local(|| black_box(CrankTable::new(&kin, &passive, 9.81)));
 }

@@ -24,6 +24,7 @@
 //! to the integration error.
 
 use crate::clutch::{Clutch, ClutchModel, ClutchParams, Coupling};
+use crate::crank_terms::{Configuration, CrankTable, CrankTerms, Kinematics};
 use crate::drivetrain::{smooth_friction, BearingParams, FlywheelParams};
 use crate::integrator::{self, Order};
 use crate::kinematics::{Geometry, LegKinematics, Pose};
@@ -63,6 +64,9 @@ pub struct PlantParams {
     pub max_internal_step: f64,
     /// Internal Runge-Kutta method, default 5th order (see [`Order`]).
     pub integrator_order: Order,
+    /// The crank angle's terms in each stage: tabulated (default) or exact (see
+    /// [`crate::crank_terms`]).
+    pub kinematics: Kinematics,
 }
 
 impl PlantParams {
@@ -127,7 +131,8 @@ pub type X = [f64; N];
 /// Everything evaluated at one state (derivatives and the quantities the outputs need).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Eval {
-    pub pose: Pose,
+    /// The crank angle's terms the derivatives were computed from.
+    pub terms: CrankTerms,
     pub dx: X,
     pub crank_acceleration: f64,
     pub flywheel_acceleration: f64,
@@ -154,6 +159,22 @@ pub struct Plant {
     /// flywheel).
     pub(crate) i_f: f64,
     pub(crate) i_fr: f64,
+    /// The tabulated crank terms (`kinematics = tabulated`): built by [`Plant::new`], shared
+    /// by clones (FMU states), not serialized (rebuilt at the first evaluation after a
+    /// deserialized state).
+    #[serde(skip)]
+    table: TableCell,
+}
+
+/// The plant's [`CrankTable`], once built. Derived from the parameters alone, so two plants
+/// compare equal whether or not theirs is built yet.
+#[derive(Clone, Debug, Default)]
+struct TableCell(std::sync::OnceLock<std::sync::Arc<CrankTable>>);
+
+impl PartialEq for TableCell {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Plant {
@@ -166,7 +187,11 @@ impl Plant {
         x[WF] = if p.flywheel.enabled { p.initial_flywheel_speed } else { 0.0 };
         let i_f = if p.flywheel.enabled { p.flywheel.inertia() } else { 0.0 };
         let i_fr = if p.flywheel.enabled { p.flywheel.referred_inertia() } else { 0.0 };
-        let mut plant = Plant { p, kin, x, clutch: Clutch::released(), energy0: 0.0, time: 0.0, i_f, i_fr };
+        let table = TableCell::default();
+        if p.kinematics == Kinematics::Tabulated {
+            let _ = table.0.set(std::sync::Arc::new(CrankTable::new(&kin, &p.passive, p.gravity)));
+        }
+        let mut plant = Plant { p, kin, x, clutch: Clutch::released(), energy0: 0.0, time: 0.0, i_f, i_fr, table };
         plant.energy0 = plant.energy().total;
         Ok(plant)
     }
@@ -175,19 +200,54 @@ impl Plant {
         self.i_f
     }
 
+    /// The plant's table (`kinematics = tabulated`), built at the first use after a
+    /// deserialized state.
+    #[inline]
+    fn table(&self) -> &CrankTable {
+        self.table.0.get_or_init(|| std::sync::Arc::new(CrankTable::new(&self.kin, &self.p.passive, self.p.gravity)))
+    }
+
+    /// The crank angle's terms at `theta` the way `kinematics` says (see
+    /// [`crate::crank_terms`]).
+    #[inline]
+    pub fn terms(&self, theta: f64) -> CrankTerms {
+        match self.p.kinematics {
+            Kinematics::Tabulated => self.table().at(theta),
+            Kinematics::Exact => self.exact_terms(theta).0,
+        }
+    }
+
+    /// The crank angle's terms and the configuration the outputs report at `theta`, the way
+    /// `kinematics` says.
+    pub fn configuration(&self, theta: f64) -> (CrankTerms, Configuration) {
+        match self.p.kinematics {
+            Kinematics::Tabulated => (self.table().at(theta), self.table().configuration(theta)),
+            Kinematics::Exact => {
+                let (t, pose) = self.exact_terms(theta);
+                (t, Configuration::of(&pose))
+            }
+        }
+    }
+
+    /// The crank angle's terms from the closed-chain solution, with its pose.
+    pub fn exact_terms(&self, theta: f64) -> (CrankTerms, Pose) {
+        CrankTerms::exact(&self.kin, &self.p.passive, self.p.gravity, theta)
+    }
+
     /// Derivatives and auxiliary quantities at state `x` with the given coupling and clutch
     /// capacity.
+    #[inline]
     pub fn eval(&self, x: &X, coupling: Coupling, cap: f64, u: &Inputs) -> Eval {
+        self.eval_with(&self.terms(x[TH]), x, coupling, cap, u)
+    }
+
+    /// [`Plant::eval`] given the crank angle's terms at `x`.
+    pub fn eval_with(&self, terms: &CrankTerms, x: &X, coupling: Coupling, cap: f64, u: &Inputs) -> Eval {
         let p = &self.p;
-        let pose = self.kin.pose(x[TH]);
         let w = x[W];
         let wf = x[WF];
-        let (r, l) = (&pose.right, &pose.left);
-        let jac = [r.knee.d, r.hip.d, l.knee.d, l.hip.d];
+        let jac = terms.jac;
         let sp = [jac[0] * w, jac[1] * w, jac[2] * w, jac[3] * w];
-        let (ekr, ehr) = p.passive.elastic(r.knee.v, r.hip.v);
-        let (ekl, ehl) = p.passive.elastic(l.knee.v, l.hip.v);
-        let el = [ekr, ehr, ekl, ehl];
         let (ck, ch) = p.passive.damping();
         let damp = [ck, ch, ck, ch];
         let mus = [
@@ -196,28 +256,27 @@ impl Plant {
             -u.left_knee_extension_torque,
             u.left_hip_flexion_torque,
         ];
-        let mut q_joint = 0.0;
-        let mut p_el = 0.0;
+        let mut q_joint = terms.elastic;
+        let p_el = terms.elastic * w;
         let mut p_damp = 0.0;
         let mut p_mus = 0.0;
         for j in 0..4 {
-            q_joint += (el[j] - damp[j] * sp[j] + mus[j]) * jac[j];
-            p_el += el[j] * sp[j];
+            q_joint += (mus[j] - damp[j] * sp[j]) * jac[j];
             p_damp += damp[j] * sp[j] * sp[j];
             p_mus += mus[j] * sp[j];
         }
-        let q_g = -p.gravity * pose.mass_height.d;
+        let q_g = terms.gravity;
         let ws = p.bearing.smoothing_speed;
         let t_b = smooth_friction(p.bearing.torque(), w, ws);
         let fw_on = p.flywheel.enabled;
         let t_ff = if fw_on { smooth_friction(p.flywheel.friction_torque, wf, ws) } else { 0.0 };
         let rr = p.flywheel.gear_ratio;
         // crank generalized force without clutch and inertia terms
-        let q = q_joint + q_g - t_b - u.load_torque - 0.5 * pose.inertia_d * w * w;
+        let q = q_joint + q_g - t_b - u.load_torque - 0.5 * terms.inertia_d * w * w;
         let (acc, accf, t_c, t_drive);
         match coupling {
             Coupling::Locked if fw_on => {
-                let itot = pose.inertia + self.i_fr;
+                let itot = terms.inertia + self.i_fr;
                 let a = if p.driven() { 0.0 } else { (q - t_ff / rr) / itot };
                 acc = a;
                 accf = a / rr;
@@ -226,14 +285,14 @@ impl Plant {
             }
             Coupling::Slipping(sigma) if fw_on => {
                 t_c = sigma as f64 * cap;
-                let a = if p.driven() { 0.0 } else { (q - t_c) / pose.inertia };
+                let a = if p.driven() { 0.0 } else { (q - t_c) / terms.inertia };
                 acc = a;
                 accf = (rr * t_c - t_ff) / self.i_f;
                 t_drive = if p.driven() { t_c - q } else { 0.0 };
             }
             _ => {
                 t_c = 0.0;
-                let a = if p.driven() { 0.0 } else { q / pose.inertia };
+                let a = if p.driven() { 0.0 } else { q / terms.inertia };
                 acc = a;
                 accf = if fw_on { -t_ff / self.i_f } else { 0.0 };
                 t_drive = if p.driven() { -q } else { 0.0 };
@@ -252,7 +311,7 @@ impl Plant {
         dx[W_LOAD] = u.load_torque * w;
         dx[W_DRV] = t_drive * w;
         Eval {
-            pose,
+            terms: *terms,
             dx,
             crank_acceleration: acc,
             flywheel_acceleration: accf,
@@ -263,10 +322,12 @@ impl Plant {
         }
     }
 
-    /// Evaluate at the current state with the current coupling.
-    pub fn eval_now(&self, u: &Inputs) -> Eval {
+    /// Evaluate at the current state with the current coupling, with the configuration the
+    /// outputs report.
+    pub fn eval_now(&self, u: &Inputs) -> (Eval, Configuration) {
         let cap = self.capacity(self.clutch.engagement, 0.0);
-        self.eval(&self.x, self.clutch.coupling, cap, u)
+        let (terms, config) = self.configuration(self.x[TH]);
+        (self.eval_with(&terms, &self.x, self.clutch.coupling, cap, u), config)
     }
 
     /// One explicit Runge-Kutta step of length `h` from `x` (tableau by `integrator_order`)

@@ -10,7 +10,7 @@
 //! done against them, integrated with the state like the other work terms (`dynamics`).
 
 use crate::dynamics::{Plant, E_CL, E_DISS, E_EL, TH, W, WF, W_DRV, W_LOAD, W_MUS};
-use crate::kinematics::Pose;
+use crate::crank_terms::Configuration;
 
 /// The energies and work terms at one state (J).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,16 +43,18 @@ pub struct Energy {
 impl Plant {
     /// The energy audit at the current state.
     pub fn energy(&self) -> Energy {
-        self.energy_at(&self.kin.pose(self.x[TH]))
+        let (terms, config) = self.configuration(self.x[TH]);
+        self.energy_at(terms.inertia, &config)
     }
 
-    /// The energy audit at the current state given its pose (as [`Plant::eval_now`] returns
-    /// it), so a caller that has evaluated the state does not compute the kinematics again.
-    pub fn energy_at(&self, pose: &Pose) -> Energy {
+    /// The energy audit at the current state given the crank-referred inertia and the
+    /// configuration there (as [`Plant::eval_now`] returns them), so a caller that has
+    /// evaluated the state does not compute the kinematics again.
+    pub fn energy_at(&self, inertia: f64, config: &Configuration) -> Energy {
         let x = &self.x;
         let flywheel = 0.5 * self.i_f * x[WF] * x[WF];
-        let kinetic = 0.5 * pose.inertia * x[W] * x[W] + flywheel;
-        let potential = self.p.gravity * pose.mass_height.v;
+        let kinetic = 0.5 * inertia * x[W] * x[W] + flywheel;
+        let potential = self.p.gravity * config.mass_height;
         let total = kinetic + potential + x[E_EL] + x[E_DISS] + x[E_CL] - x[W_MUS] + x[W_LOAD] - x[W_DRV];
         Energy {
             flywheel,
@@ -72,6 +74,7 @@ impl Plant {
 
 #[cfg(test)]
 mod tests {
+    use crate::crank_terms::Kinematics;
     use crate::dynamics::{Inputs, Plant, PlantParams};
 
     /// At the start the flywheel holds eq. 5.4 with the solid disc of eq. 5.5 (5 kg, 0.2 m:
@@ -79,7 +82,7 @@ mod tests {
     /// potential energy is `g sum m y`, the work terms are 0 and so is the balance.
     #[test]
     fn start_energies_are_the_closed_forms() {
-        let p = PlantParams { initial_crank_speed: 2.0, initial_flywheel_speed: 10.0, ..Default::default() };
+        let p = PlantParams { initial_crank_speed: 2.0, initial_flywheel_speed: 10.0, kinematics: Kinematics::Exact, ..Default::default() };
         let plant = Plant::new(p).unwrap();
         let e = plant.energy();
         let pose = plant.kin.pose(p.initial_crank_angle);
@@ -89,7 +92,12 @@ mod tests {
         let work = [e.elastic, e.dissipated, e.clutch_dissipated, e.muscle_work, e.load_work, e.drive_work];
         assert_eq!(work, [0.0; 6]);
         assert_eq!((e.total, e.balance_error), (plant.energy0, 0.0));
-        // the audit from an evaluation's pose is the same
-        assert_eq!(plant.energy_at(&plant.eval_now(&Inputs::default()).pose), e);
+        // the audit from an evaluation's configuration is the same
+        let (ev, config) = plant.eval_now(&Inputs::default());
+        assert_eq!(plant.energy_at(ev.terms.inertia, &config), e);
+        // and from the table within its error
+        let tabulated = Plant::new(PlantParams { kinematics: Kinematics::Tabulated, ..p }).unwrap().energy();
+        assert!((tabulated.kinetic - e.kinetic).abs() < 1e-11 * e.kinetic, "{} vs {}", tabulated.kinetic, e.kinetic);
+        assert!((tabulated.potential - e.potential).abs() < 1e-11 * e.potential.abs(), "{} vs {}", tabulated.potential, e.potential);
     }
 }

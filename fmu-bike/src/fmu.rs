@@ -11,6 +11,7 @@
 //! name and no allocation while stepping.
 
 use crate::clutch::{ClutchModel, Coupling};
+use crate::crank_terms::Kinematics;
 use crate::dynamics::{DriveMode, Inputs, Plant, PlantParams, TH, THF, W, WF};
 use crate::integrator::Order;
 use crate::passive::PassiveModel;
@@ -92,6 +93,8 @@ fmi2_export::fmu_variables! {
         33 clutch_pull_in_current: Real = 0.5, min = 0.01, max = 0.99 => clutch.clutch_pull_in_current;
         /// Electromagnetic clutch: coil current at which the armature drops out and torque vanishes (at most the pull-in current)
         34 clutch_drop_out_current: Real = 0.25, min = 0.01, max = 0.99 => clutch.clutch_drop_out_current;
+        /// Crank-angle terms in each integrator stage: tabulated over the revolution at initialisation (relative error below 2e-12), or exact (the closed-chain solution every stage)
+        35 kinematics: Kinematics = Kinematics::Tabulated => kinematics;
     }
     inputs -> Inputs {
         /// Right quadriceps knee extension torque
@@ -196,7 +199,7 @@ pub fn read_params(v: &Values) -> Result<PlantParams, String> {
 
 /// Write every output from the plant's current state.
 pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
-    let ev = plant.eval_now(u);
+    let (ev, config) = plant.eval_now(u);
     let x = &plant.x;
     let p = &plant.p;
     let th = x[TH];
@@ -207,7 +210,6 @@ pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
     let w = x[W];
     let wf = x[WF];
     let rr = p.flywheel.gear_ratio;
-    let pose = &ev.pose;
     let coupled = p.flywheel.enabled && plant.clutch.coupling == Coupling::Locked;
     v.set_real(vr::crank_angle, wrapped);
     v.set_real(vr::crank_angle_unwrapped, th);
@@ -216,21 +218,21 @@ pub fn write_outputs(plant: &Plant, u: &Inputs, v: &mut Values) {
     v.set_real(vr::flywheel_speed, wf);
     v.set_real(vr::flywheel_speed_referred, rr * wf);
     v.set_real(vr::flywheel_angle, x[THF]);
-    v.set_real(vr::right_knee_angle, pose.right.knee.v);
+    v.set_real(vr::right_knee_angle, config.angles[0]);
     v.set_real(vr::right_knee_speed, ev.joint_speeds[0]);
-    v.set_real(vr::right_hip_angle, pose.right.hip.v);
+    v.set_real(vr::right_hip_angle, config.angles[1]);
     v.set_real(vr::right_hip_speed, ev.joint_speeds[1]);
-    v.set_real(vr::left_knee_angle, pose.left.knee.v);
+    v.set_real(vr::left_knee_angle, config.angles[2]);
     v.set_real(vr::left_knee_speed, ev.joint_speeds[2]);
-    v.set_real(vr::left_hip_angle, pose.left.hip.v);
+    v.set_real(vr::left_hip_angle, config.angles[3]);
     v.set_real(vr::left_hip_speed, ev.joint_speeds[3]);
-    v.set_real(vr::crank_inertia, pose.inertia);
+    v.set_real(vr::crank_inertia, ev.terms.inertia);
     let i_f = plant.flywheel_inertia();
-    let eff = if coupled { pose.inertia + i_f / (rr * rr) } else { pose.inertia };
+    let eff = if coupled { ev.terms.inertia + i_f / (rr * rr) } else { ev.terms.inertia };
     v.set_real(vr::effective_inertia, eff);
     v.set_real(vr::muscle_power, ev.muscle_power);
     v.set_real(vr::flywheel_power, i_f * ev.flywheel_acceleration * wf);
-    let e = plant.energy_at(pose);
+    let e = plant.energy_at(ev.terms.inertia, &config);
     v.set_real(vr::flywheel_energy, e.flywheel);
     v.set_real(vr::kinetic_energy, e.kinetic);
     v.set_real(vr::potential_energy, e.potential);

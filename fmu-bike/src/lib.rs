@@ -6,6 +6,8 @@
 //! - [`jet`]: second-order dual numbers in the crank angle (exact derivatives);
 //! - [`kinematics`]: closed-chain leg/crank kinematics, I(theta) and its derivative (eq. 5.3),
 //!   reachability;
+//! - [`crank_terms`]: the crank angle's terms of the plant equation (Jacobians, I(theta),
+//!   elastic and gravity torques), exact or from a table over the revolution;
 //! - [`passive`]: passive joint moments (Edrich elastic, eq. 4.14, Table 4.1; viscous, eq. 4.15);
 //! - [`drivetrain`]: bearing friction, flywheel (eq. 5.5) and gear (eq. A.16, 5.11);
 //! - [`clutch`]: the rigid, friction and electromagnetic clutch models, their parameters and
@@ -22,6 +24,7 @@
 
 pub mod body;
 pub mod clutch;
+pub mod crank_terms;
 pub mod drivetrain;
 pub mod dynamics;
 pub mod energy;

@@ -65,12 +65,20 @@ fn rk4_option_is_fourth_order() {
 }
 
 /// Drive mode turns the crank at exactly drive_cadence, with a communication step that is not
-/// a multiple of the internal step, and the outputs follow the kinematics.
+/// a multiple of the internal step, and the outputs follow the kinematics: exactly with
+/// `kinematics = exact`, within the table's error (2e-12 of the range, below 1e-11 rad and rad/s
+/// here) with the default table.
 #[test]
 fn drive_mode_follows_cadence_exactly() {
+    for (kinematics, tol) in [(0, 1e-12), (1, 1e-11)] {
+        drive_mode_follows_cadence(kinematics, tol);
+    }
+}
+
+fn drive_mode_follows_cadence(kinematics: i32, tol: f64) {
     let cadence = 35.0 * std::f64::consts::PI / 30.0;
     let th0 = 110f64.to_radians();
-    let mut inst = new_init(&[P::I(vr::drive_mode, 1), P::I(vr::clutch_model, 0), P::B(vr::clutch_command, true)]);
+    let mut inst = new_init(&[P::I(vr::drive_mode, 1), P::I(vr::clutch_model, 0), P::B(vr::clutch_command, true), P::I(vr::kinematics, kinematics)]);
     let kin = LegKinematics::new(&Geometry::default());
     let h = 0.0037;
     let mut t = 0.0;
@@ -85,9 +93,9 @@ fn drive_mode_follows_cadence_exactly() {
         assert_eq!(real(&mut inst, vr::crank_acceleration), 0.0);
         let pose = kin.pose(th);
         let knee = real(&mut inst, vr::right_knee_angle);
-        assert!((knee - pose.right.knee.v).abs() < 1e-12);
-        assert!((real(&mut inst, vr::right_knee_speed) - pose.right.knee.d * cadence).abs() < 1e-12);
-        assert!((real(&mut inst, vr::left_hip_angle) - pose.left.hip.v).abs() < 1e-12);
+        assert!((knee - pose.right.knee.v).abs() < tol);
+        assert!((real(&mut inst, vr::right_knee_speed) - pose.right.knee.d * cadence).abs() < tol);
+        assert!((real(&mut inst, vr::left_hip_angle) - pose.left.hip.v).abs() < tol);
         let wrapped = real(&mut inst, vr::crank_angle);
         assert!((0.0..2.0 * std::f64::consts::PI).contains(&wrapped));
         kmin = kmin.min(knee);

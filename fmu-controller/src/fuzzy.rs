@@ -186,14 +186,17 @@ impl FuzzyInput {
     }
 
     /// `n` Gaussian sets equally spaced over [lo, hi] (the first at lo, the last at hi),
-    /// crossing at 0.5 halfway between neighbours (50 % overlap).
+    /// crossing at 0.5 halfway between neighbours (50 % overlap). The centres are placed from
+    /// the middle out, `(lo + hi) / 2 + (i - (n - 1) / 2) spacing`, so a symmetric universe has
+    /// exactly mirrored sets.
     pub fn gaussian_partition(n: usize, lo: f64, hi: f64) -> Self {
         assert!((2..=MAX_SETS).contains(&n));
         let spacing = (hi - lo) / (n - 1) as f64;
         let sigma = sigma_for_half_overlap(spacing);
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * (n - 1) as f64);
         let mut sets = [Mf::Zero; MAX_SETS];
         for (i, s) in sets.iter_mut().enumerate().take(n) {
-            *s = Mf::Gaussian { centre: lo + spacing * i as f64, sigma };
+            *s = Mf::Gaussian { centre: mid + (i as f64 - half) * spacing, sigma };
         }
         FuzzyInput { sets, n, lo, hi, period: 0.0 }
     }
@@ -302,58 +305,134 @@ impl RuleBase {
     }
 }
 
+/// Independent partial sums of the centroid (the reduction's lanes).
+const LANES: usize = 8;
+/// A row of the membership table: the universe padded with zero membership to whole lanes.
+const ROW: usize = UNIVERSE_POINTS.div_ceil(LANES) * LANES;
+/// The point index `n` as a number, for the centroid's first moment.
+const INDEX: [f64; ROW] = {
+    let mut a = [0.0; ROW];
+    let mut n = 0;
+    while n < ROW {
+        a[n] = n as f64;
+        n += 1;
+    }
+    a
+};
+
 /// Mamdani system: min implication, max aggregation, centroid defuzzification.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mamdani {
     pub base: RuleBase,
     /// Output sets; `lo`, `hi` are the output universe.
     pub output: FuzzyInput,
-    /// Membership of each output set at each universe point, row-major by set.
+    /// Membership of each output set at each universe point, row-major by set, each row
+    /// padded with zeros to [`ROW`] points.
     #[serde(with = "crate::serde_arr")]
-    table: [f64; MAX_SETS * UNIVERSE_POINTS],
+    table: [f64; MAX_SETS * ROW],
 }
 
 impl Mamdani {
     pub fn new(base: RuleBase, output: FuzzyInput) -> Self {
         assert!(output.lo.is_finite() && output.hi.is_finite() && output.hi > output.lo);
-        let mut table = [0.0; MAX_SETS * UNIVERSE_POINTS];
+        let mut table = [0.0; MAX_SETS * ROW];
         for k in 0..output.n {
             for n in 0..UNIVERSE_POINTS {
-                table[k * UNIVERSE_POINTS + n] = output.sets[k].eval(Self::point(&output, n));
+                table[k * ROW + n] = output.sets[k].eval(Self::point(&output, n));
             }
         }
         Mamdani { base, output, table }
     }
 
+    /// Universe point `n`, as `(lo + hi) / 2 + (n - M) (hi - lo) / (N - 1)`: mirror points of
+    /// a symmetric universe are exact negatives.
     #[inline]
     fn point(output: &FuzzyInput, n: usize) -> f64 {
-        output.lo + (output.hi - output.lo) * n as f64 / (UNIVERSE_POINTS - 1) as f64
+        let mid = (UNIVERSE_POINTS - 1) / 2;
+        let step = (output.hi - output.lo) / (UNIVERSE_POINTS - 1) as f64;
+        0.5 * (output.lo + output.hi) + (n as f64 - mid as f64) * step
     }
 
-    /// Crisp output for crisp inputs `x`. When no rule fires the output is the middle of
-    /// the universe.
-    pub fn eval(&self, x: &[f64]) -> f64 {
+    /// Clip level of each output set for crisp inputs `x`: the max over the rules concluding
+    /// it of their firing strengths.
+    #[inline]
+    fn clip_levels(&self, x: &[f64]) -> [f64; MAX_SETS] {
         let mut w = [0.0; MAX_RULES];
         self.base.fire(x, &mut w);
-        // Clip level of each output set: max over the rules concluding it.
         let mut clip = [0.0_f64; MAX_SETS];
         for (r, rule) in self.base.rules[..self.base.n_rules].iter().enumerate() {
             let k = rule.consequent as usize;
             clip[k] = clip[k].max(w[r]);
         }
-        // Aggregated membership at every universe point, set by set (a branch-free inner
-        // loop the compiler vectorises; the sums below run in point order as before).
-        let mut agg = [0.0_f64; UNIVERSE_POINTS];
-        for (k, &c) in clip[..self.output.n].iter().enumerate() {
-            if c > 0.0 {
-                let row = &self.table[k * UNIVERSE_POINTS..(k + 1) * UNIVERSE_POINTS];
-                for (a, &t) in agg.iter_mut().zip(row) {
-                    *a = a.max(c.min(t));
+        clip
+    }
+
+    /// Crisp output for crisp inputs `x`: the discrete centroid (eq. A.8) of the aggregated
+    /// set over the universe's points `y_n = lo + n (hi - lo) / (N - 1)`, computed about the
+    /// middle point `M`: `(lo + hi) / 2 + (hi - lo) / (N - 1) * sum_k k (mu_{M+k} - mu_{M-k}) /
+    /// sum_n mu_n`, with [`LANES`] independent partial sums (the point-by-point sums
+    /// rearranged: the same value to within a few units in the last place, test
+    /// `the_lane_sums_match_the_sequential_centroid`; and exactly the middle for an aggregate
+    /// symmetric about it, where the point-by-point sum leaves a rounding residue of either
+    /// sign). When no rule fires the output is the middle of the universe.
+    pub fn eval(&self, x: &[f64]) -> f64 {
+        let clip = self.clip_levels(x);
+        let active = clip[..self.output.n].iter().filter(|&&c| c > 0.0).count();
+        let mut sets = [(0.0_f64, 0_usize); MAX_SETS];
+        for (slot, (k, &c)) in sets.iter_mut().zip(clip[..self.output.n].iter().enumerate().filter(|(_, &c)| c > 0.0)) {
+            *slot = (c, k * ROW);
+        }
+        let sets = &sets[..active];
+        // Lane by lane, the aggregated membership max_k min(c_k, mu_k(y_n)) of a block of
+        // points stays in registers while the sets are folded in; the comparisons are written
+        // out so they compile to plain min/max instructions (the memberships and clip levels
+        // are finite, so f64::min's NaN rule is not needed).
+        let mut agg = [0.0_f64; ROW];
+        for (b, block) in agg.chunks_exact_mut(LANES).enumerate() {
+            for &(c, row) in sets {
+                let t = &self.table[row + b * LANES..row + (b + 1) * LANES];
+                for l in 0..LANES {
+                    let v = if t[l] < c { t[l] } else { c };
+                    block[l] = if block[l] > v { block[l] } else { v };
                 }
             }
         }
+        // The first moment about the middle point M = (N - 1) / 2, paired:
+        // sum_k k (mu_{M+k} - mu_{M-k}): an aggregate symmetric about the middle (both inputs
+        // at the middle of their universes) gives exactly the middle of the output universe,
+        // whatever the rounding, so an output that is 0 by symmetry is 0.
+        const MID: usize = (UNIVERSE_POINTS - 1) / 2;
+        let (mut mass, mut moment) = ([0.0; LANES], [0.0; LANES]);
+        for a in agg.chunks_exact(LANES) {
+            for j in 0..LANES {
+                mass[j] += a[j];
+            }
+        }
+        for k in 1..=MID {
+            moment[k % LANES] += INDEX[k] * (agg[MID + k] - agg[MID - k]);
+        }
+        let (den, first) = (mass.iter().sum::<f64>(), moment.iter().sum::<f64>());
+        let (lo, hi) = (self.output.lo, self.output.hi);
+        if den > 0.0 {
+            0.5 * (lo + hi) + (hi - lo) / (UNIVERSE_POINTS - 1) as f64 * (first / den)
+        } else {
+            0.5 * (lo + hi)
+        }
+    }
+
+    /// The centroid summed point by point in order (the form before the lane sums), the
+    /// reference of the tests.
+    #[cfg(test)]
+    fn eval_sequential(&self, x: &[f64]) -> f64 {
+        let clip = self.clip_levels(x);
         let (mut num, mut den) = (0.0, 0.0);
-        for (n, &m) in agg.iter().enumerate() {
+        for n in 0..UNIVERSE_POINTS {
+            let mut m = 0.0_f64;
+            for (k, &c) in clip[..self.output.n].iter().enumerate() {
+                if c > 0.0 {
+                    m = m.max(c.min(self.table[k * ROW + n]));
+                }
+            }
             num += m * Self::point(&self.output, n);
             den += m;
         }
@@ -498,6 +577,48 @@ mod tests {
         assert_abs_diff_eq!(mu[0], 0.5, epsilon = 1e-15);
         assert_abs_diff_eq!(mu[1], 0.25, epsilon = 1e-15);
         assert_abs_diff_eq!(m.eval(&[0.25]), 0.1 / 0.2375, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_lane_sums_match_the_sequential_centroid() {
+        // a 7-set Gaussian output over an asymmetric universe, two inputs of 7 sets, 49 rules
+        let inputs = [FuzzyInput::gaussian_partition(7, -20.0, 20.0), FuzzyInput::gaussian_partition(7, -5.0, 5.0)];
+        let mut base = RuleBase::new(&inputs, AndOp::Min);
+        for i in 0..7u8 {
+            for j in 0..7u8 {
+                base.add_rule(&[i, j], ((i + j) / 2).min(6), 7).unwrap();
+            }
+        }
+        let m = Mamdani::new(base, FuzzyInput::gaussian_partition(7, -3.0, 500.0));
+        let mut worst = 0.0_f64;
+        for a in -25..=25 {
+            for b in -12..=12 {
+                let x = [a as f64 * 0.93, b as f64 * 0.47];
+                let (fast, reference) = (m.eval(&x), m.eval_sequential(&x));
+                worst = worst.max((fast - reference).abs() / reference.abs().max(1.0));
+            }
+        }
+        assert!(worst < 1e-13, "largest relative difference {worst:e}");
+    }
+
+    #[test]
+    fn a_symmetric_aggregate_gives_exactly_the_middle() {
+        // consequent = the first input's set: mirror-symmetric rules on symmetric universes
+        let inputs = [FuzzyInput::gaussian_partition(7, -20.0, 20.0), FuzzyInput::gaussian_partition(7, -5.0, 5.0)];
+        let mut base = RuleBase::new(&inputs, AndOp::Min);
+        for i in 0..7u8 {
+            for j in 0..7u8 {
+                base.add_rule(&[i, j], i, 7).unwrap();
+            }
+        }
+        let m = Mamdani::new(base, FuzzyInput::gaussian_partition(7, -1.0, 1.0));
+        assert_eq!(m.eval(&[0.0, 0.0]), 0.0);
+        assert_eq!(m.eval(&[0.0, 3.7]), 0.0);
+        // and the point-by-point sum leaves a residue here, or does not: either way within 1e-15
+        assert!(m.eval_sequential(&[0.0, 0.0]).abs() < 1e-15);
+        // off the middle, odd in the first input
+        let (a, b) = (m.eval(&[4.2, 0.0]), m.eval(&[-4.2, 0.0]));
+        assert!(a > 0.1 && (a + b).abs() < 1e-15, "{a} {b}");
     }
 
     #[test]

@@ -76,42 +76,82 @@ pub struct MuscleWork {
     pub force: f64,
 }
 
+/// The constants of [`energy_rate`] derived from one muscle's [`EnergyParams`] (eqs. 4.17-4.21
+/// and the reciprocals of the lengths and the mass), computed once per model instead of in
+/// every evaluation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnergyCoefficients {
+    ft: f64,
+    h_am: f64,
+    alpha_st: f64,
+    alpha_ft: f64,
+    inv_l_ce_opt: f64,
+    inv_width: f64,
+    inv_mass: f64,
+    mass: f64,
+}
+
+impl EnergyCoefficients {
+    pub fn new(p: &EnergyParams) -> Self {
+        EnergyCoefficients {
+            ft: p.fast_twitch_percent / 100.0,
+            h_am: p.h_am(),
+            alpha_st: p.alpha_s_st(),
+            alpha_ft: p.alpha_s_ft(),
+            inv_l_ce_opt: 1.0 / p.l_ce_opt,
+            inv_width: 1.0 / p.width,
+            inv_mass: 1.0 / p.mass,
+            mass: p.mass,
+        }
+    }
+
+    /// Energy rate of the muscle (W/kg), eq. 4.30 with the 1 W/kg floor; `s` is the aerobic
+    /// factor `S` (1.5 aerobic, 1 anaerobic).
+    #[inline]
+    pub fn rate(&self, s: f64, w: &MuscleWork) -> f64 {
+        let a = w.activation.clamp(0.0, 1.0);
+        let l_rel = w.length * self.inv_l_ce_opt;
+        let v_rel = w.velocity * self.inv_l_ce_opt;
+        // Length dependence (eqs. 4.26-4.27) only beyond the optimal length.
+        let (am_len, sl_len) = if l_rel > 1.0 {
+            let x = (l_rel - 1.0) * self.inv_width;
+            let f_iso = (1.0 - x * x).max(0.0); // = C l^2 - 2 C l + C + 1, C = -1/width^2
+            (0.4 + 0.6 * f_iso, f_iso)
+        } else {
+            (1.0, 1.0)
+        };
+        // Activation and maintenance, eqs. 4.17, 4.28.
+        let am = self.h_am * am_len * a.powf(0.6) * s;
+        // Shortening (eq. 4.22, A_S = A^2, eq. 4.29) or lengthening (eq. 4.23, scaled by A).
+        let sl = if v_rel <= 0.0 {
+            let st = (-self.alpha_st * v_rel).min(100.0); // alpha_S(ST) V cannot exceed 100 W/kg
+            let fast = -self.alpha_ft * v_rel;
+            (st * (1.0 - self.ft) + fast * self.ft) * sl_len * a * a * s
+        } else {
+            4.0 * self.alpha_st * v_rel * sl_len * a * s
+        };
+        // Mechanical work rate, eq. 4.24.
+        let work = -w.force * w.velocity * self.inv_mass;
+        (am + sl + work).max(1.0)
+    }
+
+    /// Metabolic power of the muscle (W): `mass * rate`.
+    #[inline]
+    pub fn power(&self, s: f64, w: &MuscleWork) -> f64 {
+        self.mass * self.rate(s, w)
+    }
+}
+
 /// Energy rate of one muscle (W/kg), eq. 4.30 with the 1 W/kg floor; `s` is the aerobic
-/// factor `S` (1.5 aerobic, 1 anaerobic).
+/// factor `S` (1.5 aerobic, 1 anaerobic). (A model evaluates it through its
+/// [`EnergyCoefficients`].)
 pub fn energy_rate(p: &EnergyParams, s: f64, w: &MuscleWork) -> f64 {
-    let a = w.activation.clamp(0.0, 1.0);
-    let ft = p.fast_twitch_percent / 100.0;
-    let h_am = p.h_am();
-    let l_rel = w.length / p.l_ce_opt;
-    let v_rel = w.velocity / p.l_ce_opt;
-    // Length dependence (eqs. 4.26-4.27) only beyond the optimal length.
-    let (am_len, sl_len) = if l_rel > 1.0 {
-        let x = (l_rel - 1.0) / p.width;
-        let f_iso = (1.0 - x * x).max(0.0); // = C l^2 - 2 C l + C + 1, C = -1/width^2
-        (0.4 + 0.6 * f_iso, f_iso)
-    } else {
-        (1.0, 1.0)
-    };
-    // Activation and maintenance, eqs. 4.17, 4.28.
-    let am = h_am * am_len * a.powf(0.6) * s;
-    // Shortening (eq. 4.22, A_S = A^2, eq. 4.29) or lengthening (eq. 4.23, scaled by A).
-    let alpha_st = p.alpha_s_st();
-    let sl = if v_rel <= 0.0 {
-        let st = (-alpha_st * v_rel).min(100.0); // alpha_S(ST) V cannot exceed 100 W/kg
-        let fast = -p.alpha_s_ft() * v_rel;
-        (st * (1.0 - ft) + fast * ft) * sl_len * a * a * s
-    } else {
-        4.0 * alpha_st * v_rel * sl_len * a * s
-    };
-    // Mechanical work rate, eq. 4.24.
-    let work = -w.force * w.velocity / p.mass;
-    (am + sl + work).max(1.0)
+    EnergyCoefficients::new(p).rate(s, w)
 }
 
 /// Metabolic power of one muscle (W): `mass * energy_rate`.
-#[inline]
 pub fn metabolic_power(p: &EnergyParams, s: f64, w: &MuscleWork) -> f64 {
-    p.mass * energy_rate(p, s, w)
+    EnergyCoefficients::new(p).power(s, w)
 }
 
 #[cfg(test)]

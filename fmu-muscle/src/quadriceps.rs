@@ -20,7 +20,7 @@
 use crate::activation::{fatigue_lambda, fitness_rate, frequency_factor, ActivationParams, Calcium, Recruitment};
 use crate::contraction::{force_length, force_velocity, MuscleParams};
 use crate::delay::DelayLine;
-use crate::energy::{metabolic_power, EnergyParams, MuscleWork};
+use crate::energy::{EnergyCoefficients, EnergyParams, MuscleWork};
 use crate::fmu::MuscleParameters;
 use crate::geometry::{HipMomentArm, Joints, KneeMomentArm, MusclePath, Posture, QuadricepsGeometry};
 use crate::model::{MuscleModel, MuscleOutputs, PerMuscle};
@@ -131,12 +131,25 @@ pub struct Quadriceps {
     pub dt: f64,
     rf_cache: LagCache,
     vs_cache: LagCache,
+    /// The lags of the last piece shorter than `dt`, and its length (0: none yet).
+    partial_length: f64,
+    rf_partial: LagCache,
+    vs_partial: LagCache,
     delay: DelayLine,
     cell_elapsed: f64,
     pub rf: MuscleState,
     pub vs: MuscleState,
     pub rf_kin: MuscleKinematics,
     pub vs_kin: MuscleKinematics,
+    /// [`Quadriceps::metabolic_powers`] at the end of the last advance (none after a change of
+    /// posture): the outputs reuse them.
+    powers: Option<(f64, f64)>,
+    /// The energy model's constants of RF and VS.
+    rf_energy: EnergyCoefficients,
+    vs_energy: EnergyCoefficients,
+    /// The last pulse width given and its stimulus `a_r(d) a_f`: the width is held over the
+    /// controller's ticks (and is 0 between the stimulation windows).
+    last_stimulus: (f64, f64),
 }
 
 impl Quadriceps {
@@ -158,12 +171,19 @@ impl Quadriceps {
             dt,
             rf_cache: LagCache::new(dt, params.rf.tau_ca),
             vs_cache: LagCache::new(dt, params.vs.tau_ca),
+            partial_length: 0.0,
+            rf_partial: LagCache::default(),
+            vs_partial: LagCache::default(),
             delay: DelayLine::new(cells, 0.0),
             cell_elapsed: 0.0,
             rf: MuscleState::default(),
             vs: MuscleState::default(),
             rf_kin: MuscleKinematics::default(),
             vs_kin: MuscleKinematics::default(),
+            powers: None,
+            rf_energy: EnergyCoefficients::new(&params.rf_energy),
+            vs_energy: EnergyCoefficients::new(&params.vs_energy),
+            last_stimulus: (f64::NAN, 0.0),
             params,
         };
         q.set_posture(params.geometry().set_joints(&Joints::default()));
@@ -184,6 +204,7 @@ impl Quadriceps {
     /// Set the posture (held until the next call): the muscle paths (lengths, velocities,
     /// moment arms) and the force-length and force-velocity factors at them.
     pub fn set_posture(&mut self, posture: &Posture) {
+        self.powers = None;
         let p = &self.params;
         let (rf, vs) = (posture.rf, posture.vs);
         self.rf_kin = MuscleKinematics {
@@ -237,13 +258,16 @@ impl Quadriceps {
             velocity: self.vs_kin.path.velocity,
             force: fvs,
         };
-        (metabolic_power(&self.params.rf_energy, s, &rf), metabolic_power(&self.params.vs_energy, s, &vs))
+        (self.rf_energy.power(s, &rf), self.vs_energy.power(s, &vs))
     }
 
     /// Advance by `h > 0` with the pulse width `d` (us, already saturated) and the posture of
     /// the last [`Self::set_posture`] held.
     pub fn advance(&mut self, d: f64, h: f64) {
-        let input = self.stimulus(d);
+        if d != self.last_stimulus.0 {
+            self.last_stimulus = (d, self.stimulus(d));
+        }
+        let input = self.last_stimulus.1;
         let mut remaining = h;
         let mut p_prev = self.metabolic_powers();
         let tiny = 1e-12 * self.dt;
@@ -251,9 +275,17 @@ impl Quadriceps {
             let to_boundary = self.dt - self.cell_elapsed;
             let s = if remaining < to_boundary { remaining } else { to_boundary };
             let u = self.delay.output(input);
-            let full = s == self.dt;
-            step_muscle(&mut self.rf, u, s, full, &self.rf_cache, self.params.rf.tau_ca, self.lambda, &self.params.activation);
-            step_muscle(&mut self.vs, u, s, full, &self.vs_cache, self.params.vs.tau_ca, self.lambda, &self.params.activation);
+            // A piece shorter than the internal step (at a communication point) takes its own
+            // exponentials, kept for the next piece of the same length: communication steps
+            // repeat, so their pieces do too.
+            if s != self.dt && s != self.partial_length {
+                self.partial_length = s;
+                self.rf_partial = LagCache::new(s, self.params.rf.tau_ca);
+                self.vs_partial = LagCache::new(s, self.params.vs.tau_ca);
+            }
+            let (rf_lag, vs_lag) = if s == self.dt { (&self.rf_cache, &self.vs_cache) } else { (&self.rf_partial, &self.vs_partial) };
+            step_muscle(&mut self.rf, u, s, rf_lag, self.lambda, &self.params.activation);
+            step_muscle(&mut self.vs, u, s, vs_lag, self.lambda, &self.params.activation);
             self.delay.accumulate(input, s);
             self.cell_elapsed += s;
             remaining -= s;
@@ -266,6 +298,14 @@ impl Quadriceps {
             self.vs.energy += 0.5 * (p_prev.1 + p.1) * s;
             p_prev = p;
         }
+        self.powers = Some(p_prev);
+    }
+
+    /// Metabolic power of RF and VS (W) now: those of the end of the last advance when the
+    /// posture has not changed since.
+    #[inline]
+    pub fn current_metabolic_powers(&self) -> (f64, f64) {
+        self.powers.unwrap_or_else(|| self.metabolic_powers())
     }
 }
 
@@ -298,7 +338,7 @@ impl MuscleModel for Quadriceps {
     #[inline]
     fn outputs(&self) -> MuscleOutputs {
         let (frf, fvs) = self.forces();
-        let (prf, pvs) = self.metabolic_powers();
+        let (prf, pvs) = self.current_metabolic_powers();
         MuscleOutputs {
             knee_extension_torque: self.knee_extension_torque(),
             hip_flexion_torque: self.hip_flexion_torque(),
@@ -321,15 +361,9 @@ impl MuscleModel for Quadriceps {
 }
 
 /// One piece of length `s` with the delayed stimulus `u` held.
-#[allow(clippy::too_many_arguments)]
 #[inline]
-fn step_muscle(m: &mut MuscleState, u: f64, s: f64, full: bool, cache: &LagCache, tau: f64, lambda: f64, p: &ActivationParams) {
-    let (eh, rh, ef, rf) = if full {
-        (cache.e_half, cache.r_half, cache.e_full, cache.r_full)
-    } else {
-        let r = s / tau;
-        ((-0.5 * r).exp(), 0.5 * r, (-r).exp(), r)
-    };
+fn step_muscle(m: &mut MuscleState, u: f64, s: f64, lag: &LagCache, lambda: f64, p: &ActivationParams) {
+    let (eh, rh, ef, rf) = (lag.e_half, lag.r_half, lag.e_full, lag.r_full);
     let a0 = m.calcium.activation();
     let mid = m.calcium.propagated(u, eh, rh);
     let end = m.calcium.propagated(u, ef, rf);
@@ -388,7 +422,7 @@ mod tests {
             let mut rem = h;
             while rem > 1e-15 {
                 let s = rem.min(q.dt);
-                step_muscle(&mut q.rf, a, s, false, &q.rf_cache, q.params.rf.tau_ca, lambda, &p);
+                step_muscle(&mut q.rf, a, s, &LagCache::new(s, q.params.rf.tau_ca), lambda, &p);
                 rem -= s;
             }
             t += h;
@@ -495,6 +529,20 @@ mod tests {
         }
         assert!((q.vs.energy - expect_vs * 2.0).abs() < 1e-6 * expect_vs, "{} vs {}", q.vs.energy, 2.0 * expect_vs);
         assert!((q.rf.energy - prf * 2.0).abs() < 1e-6 * prf);
+    }
+
+    #[test]
+    fn the_outputs_reuse_the_powers_of_the_last_piece_exactly() {
+        let mut q = Quadriceps::new(RienerParams::default()).unwrap();
+        let g = q.params.geometry();
+        for k in 0..40 {
+            let mut geo = g;
+            let posture = *geo.set_joints(&Joints { knee_angle: 0.8 + 0.02 * k as f64, hip_angle: 1.0, knee_speed: 1.5, hip_speed: -0.5 });
+            MuscleModel::advance(&mut q, 300.0, 0.005, &posture);
+            assert_eq!(q.current_metabolic_powers(), q.metabolic_powers());
+            q.set_posture(&posture);
+            assert_eq!(q.current_metabolic_powers(), q.metabolic_powers());
+        }
     }
 
     #[test]

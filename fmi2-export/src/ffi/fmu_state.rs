@@ -16,16 +16,21 @@ pub struct StateHandle<M: Model> {
     snapshot: Snapshot<M>,
 }
 
+impl<M: Model> StateHandle<M> {
+    /// The magic number of `M`'s states (compile time).
+    const MAGIC: u64 = MAGIC_STATE ^ guid_hash(M::GUID);
+}
+
 unsafe fn state_handle<'a, M: Model>(s: *mut c_void) -> Option<&'a mut StateHandle<M>> {
     if s.is_null() || (s as usize) % std::mem::align_of::<StateHandle<M>>() != 0 {
         return None;
     }
     let sh = &mut *(s as *mut StateHandle<M>);
-    (sh.magic == MAGIC_STATE ^ guid_hash(M::GUID)).then_some(sh)
+    (sh.magic == StateHandle::<M>::MAGIC).then_some(sh)
 }
 
 fn new_state<M: Model>(snapshot: Snapshot<M>) -> *mut c_void {
-    Box::into_raw(Box::new(StateHandle { magic: MAGIC_STATE ^ guid_hash(M::GUID), snapshot })) as *mut c_void
+    Box::into_raw(Box::new(StateHandle { magic: StateHandle::<M>::MAGIC, snapshot })) as *mut c_void
 }
 
 /// `fmi2GetFMUstate`: a new state, or an update of `*state` when it already holds one.

@@ -9,9 +9,17 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 const MAGIC_INSTANCE: u64 = 0x4645_535f_464d_4932; // "FES_FMI2"
 
 /// FNV-1a of the GUID: mixed into the magic numbers so that the three models' handles are
-/// told apart.
-pub(super) fn guid_hash(guid: &str) -> u64 {
-    guid.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+/// told apart. A `const fn`, evaluated at compile time ([`Handle::MAGIC`]): every FMI call
+/// checks the magic number, and hashing the GUID there cost more than the call itself.
+pub(super) const fn guid_hash(guid: &str) -> u64 {
+    let b = guid.as_bytes();
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut i = 0;
+    while i < b.len() {
+        h = (h ^ b[i] as u64).wrapping_mul(0x100_0000_01b3);
+        i += 1;
+    }
+    h
 }
 
 /// What an `fmi2Component` points to.
@@ -24,9 +32,12 @@ pub struct Handle<M: Model> {
 }
 
 impl<M: Model> Handle<M> {
+    /// The magic number of `M`'s instances.
+    const MAGIC: u64 = MAGIC_INSTANCE ^ guid_hash(M::GUID);
+
     /// A new handle, marked as an instance of `M`.
     pub(super) fn new(instance: Instance<M>) -> Self {
-        Handle { magic: MAGIC_INSTANCE ^ guid_hash(M::GUID), instance, strings: Vec::new() }
+        Handle { magic: Self::MAGIC, instance, strings: Vec::new() }
     }
 }
 
@@ -39,7 +50,7 @@ pub(super) unsafe fn handle<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Hand
         return None;
     }
     let h = &mut *(c as *mut Handle<M>);
-    if h.magic != MAGIC_INSTANCE ^ guid_hash(M::GUID) {
+    if h.magic != Handle::<M>::MAGIC {
         return None;
     }
     Some(h)

@@ -44,7 +44,7 @@ impl Plant {
     /// prescribed speed and the drive supplies the impulse). Records the loss.
     pub fn lock(&mut self) -> LockJump {
         let rr = self.p.flywheel.gear_ratio;
-        let ic = self.kin.pose(self.x[TH]).inertia;
+        let ic = self.terms(self.x[TH]).inertia;
         let (w, wf) = (self.x[W], self.x[WF]);
         let slip = w - rr * wf;
         let (w2, loss) = if self.p.driven() {

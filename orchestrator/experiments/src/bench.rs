@@ -12,6 +12,14 @@
 //! - **monolithic**: the same with the model crates linked directly (same master, no FMI);
 //! - **FMUs with results**: as `fescycle run --no-figures` does (CSV streamed, metrics,
 //!   summary), to show what writing results adds;
+//! - **FMUs, exact kinematics**: the FMU path with `kinematics = "exact"` on every `fes_bike`
+//!   (the closed-chain solution in every Runge-Kutta stage instead of the table, the bike's
+//!   computation before the tables): what the table buys;
+//! - **FMUs of a baseline build** (`--baseline-fmu-dir`, say the previous release's FMUs):
+//!   the same scenario through those FMUs, for a before/after in one run;
+//! - the FMU path, the monolithic path, the exact one and the baseline run interleaved (run 1 of each, then
+//!   run 2 of each, ...), and each ratio is the median of the ratios of the same round, so a
+//!   drift of the machine's speed cancels;
 //! - the ratio FMU / monolithic and the **FMI overhead** `FMU time / monolithic time - 1`;
 //!   steps per second, microseconds per step, the real-time factor (simulated s per wall s);
 //! - **single FMU**: `fes_bike` alone driven by the inputs it received in the scenario run
@@ -21,7 +29,8 @@
 //!   the co-simulation's (the replay reproduces the bike's trajectory). [`Measured::bike`]
 //!   is that replay, for comparing with another master (the command line's FMPy run);
 //! - **each instance alone** (`per_instance_alone`): every FMU replayed with its recorded
-//!   inputs, to show where the step time goes.
+//!   inputs, to show where the step time goes ([`Measured::replays`]: the command line runs
+//!   each through FMPy too).
 //!
 //! [`measure`] returns these as the JSON `fescycle bench` writes to `<out>/bench.json`; the
 //! command line adds what takes other processes (FMPy in Python, the peak memory of a child
@@ -51,11 +60,13 @@ pub struct Options {
     pub out: PathBuf,
     /// Directory holding the .fmu files [default: see [`fescycle::paths::fmu_dir`]].
     pub fmu_dir: Option<PathBuf>,
+    /// Another build's .fmu files (say, the last release's) to time beside these, interleaved.
+    pub baseline_fmu_dir: Option<PathBuf>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scenario: None, seconds: 10.0, repeat: 5, out: PathBuf::from("results/bench"), fmu_dir: None }
+        Options { scenario: None, seconds: 10.0, repeat: 5, out: PathBuf::from("results/bench"), fmu_dir: None, baseline_fmu_dir: None }
     }
 }
 
@@ -103,12 +114,56 @@ fn time_runs(system: &mut System, repeat: usize) -> Result<Timing> {
         if k > 0 {
             system.reset()?;
         }
-        let t = Instant::now();
-        let mut none: [&mut dyn Observer; 0] = [];
-        system.run(&mut none, RunControl::default())?;
-        runs.push(t.elapsed().as_secs_f64());
+        runs.push(time_one(system)?);
     }
     Ok(Timing::new(runs))
+}
+
+/// One run of a built (initialised or reset) system, no observers: its wall time.
+fn time_one(system: &mut System) -> Result<f64> {
+    let t = Instant::now();
+    let mut none: [&mut dyn Observer; 0] = [];
+    system.run(&mut none, RunControl::default())?;
+    Ok(t.elapsed().as_secs_f64())
+}
+
+/// Run every system `repeat` times, interleaved (run k of each, in order, then run k + 1):
+/// a change of the machine's speed during the measurement (other work, frequency scaling)
+/// falls on all of them alike, and [`paired_ratio`] cancels it run by run.
+fn time_interleaved(systems: &mut [&mut System], repeat: usize) -> Result<Vec<Timing>> {
+    let mut runs = vec![Vec::with_capacity(repeat); systems.len()];
+    for k in 0..repeat {
+        for (sys, r) in systems.iter_mut().zip(runs.iter_mut()) {
+            if k > 0 {
+                sys.reset()?;
+            }
+            r.push(time_one(sys)?);
+        }
+    }
+    Ok(runs.into_iter().map(Timing::new).collect())
+}
+
+/// The median over runs of `a`'s time over `b`'s in the same round of an interleaved
+/// measurement.
+pub fn paired_ratio(a: &Timing, b: &Timing) -> f64 {
+    let ratios: Vec<f64> = a.runs_s.iter().zip(&b.runs_s).map(|(x, y)| x / y).collect();
+    Timing::new(ratios).median_s
+}
+
+/// The scenario with every `fes_bike` instance on its exact crank-angle terms
+/// (`kinematics = "exact"`: the four-bar solution in every Runge-Kutta stage, as before the
+/// tables), or none when it has no `fes_bike` instance.
+fn with_exact_kinematics(scenario: &Scenario) -> Option<Scenario> {
+    let bikes: Vec<String> = scenario.models().into_iter().filter(|m| m.1 == "fes_bike").map(|m| m.0).collect();
+    if bikes.is_empty() {
+        return None;
+    }
+    let mut exact = scenario.clone();
+    for b in bikes {
+        exact.parameters.retain(|p| !(p.target.instance == b && p.target.variable == "kinematics"));
+        exact.parameters.push(Override::new(var(&b, "kinematics"), ParamValue::Text("exact".into())));
+    }
+    Some(exact)
 }
 
 /// Keeps every sample (the short input recording only).
@@ -157,6 +212,8 @@ pub struct Measured {
     pub report: Value,
     /// `fes_bike` replayed alone (none when the scenario has no `fes_bike` instance).
     pub bike: Option<Replay>,
+    /// Every instance replayed alone, by instance name (the report's `per_instance_alone`).
+    pub replays: Vec<(String, Replay)>,
 }
 
 /// Measure the scenario's paths (see the module docs) in this process.
@@ -174,12 +231,32 @@ pub fn measure(args: &Options) -> Result<Measured> {
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, "create the output directory", e))?;
     let build = |monolithic: bool, metrics: bool| BuildOptions { fmu_dir: fmu_dir.clone(), monolithic, metrics };
 
-    // 1. FMUs and monolithic, no observers.
+    // 1. FMUs, monolithic and (with a bike) the FMUs on exact kinematics, no observers,
+    // interleaved run by run.
     let t = Instant::now();
     let mut fmu_sys = System::build(&scenario, &build(false, false))?;
     let build_s = t.elapsed().as_secs_f64();
-    let fmu = time_runs(&mut fmu_sys, args.repeat)?;
-    drop(fmu_sys);
+    let mut mono_sys = System::build(&scenario, &build(true, false))?;
+    let mut exact_sys = with_exact_kinematics(&scenario).map(|s| System::build(&s, &build(false, false))).transpose()?;
+    let mut baseline_sys = match &args.baseline_fmu_dir {
+        Some(dir) => Some(System::build(&scenario, &BuildOptions { fmu_dir: dir.clone(), monolithic: false, metrics: false })?),
+        None => None,
+    };
+    let mut systems: Vec<&mut System> = vec![&mut fmu_sys, &mut mono_sys];
+    let exact_at = exact_sys.as_mut().map(|s| {
+        systems.push(s);
+        systems.len() - 1
+    });
+    let baseline_at = baseline_sys.as_mut().map(|s| {
+        systems.push(s);
+        systems.len() - 1
+    });
+    let timings = time_interleaved(&mut systems, args.repeat)?;
+    drop(systems);
+    drop((fmu_sys, mono_sys, exact_sys, baseline_sys));
+    let (fmu, mono) = (timings[0].clone(), timings[1].clone());
+    let exact = exact_at.map(|i| timings[i].clone());
+    let baseline = baseline_at.map(|i| timings[i].clone());
     // 1b. Every FMU in a worker process of its own (`isolation = "process"`): each call
     // a request and a response over pipes.
     let mut isolated_scenario = scenario.clone();
@@ -187,9 +264,6 @@ pub fn measure(args: &Options) -> Result<Measured> {
     let mut isolated_sys = System::build(&isolated_scenario, &build(false, false))?;
     let isolated = time_runs(&mut isolated_sys, args.repeat)?;
     drop(isolated_sys);
-    let mut mono_sys = System::build(&scenario, &build(true, false))?;
-    let mono = time_runs(&mut mono_sys, args.repeat)?;
-    drop(mono_sys);
 
     // 2. FMUs with results (CSV, metrics, summary), as `fescycle run --no-figures`.
     let mut full_sys = System::build(&scenario, &build(false, true))?;
@@ -208,11 +282,23 @@ pub fn measure(args: &Options) -> Result<Measured> {
 
     // 3. The bike alone with its recorded inputs; every instance alone.
     let (single, bike) = single_bike(args, &scenario, &fmu_dir)?;
-    let instances = per_instance(args, &scenario, &fmu_dir)?;
+    let (instances, replays) = per_instance(args, &scenario, &fmu_dir)?;
 
-    let ratio = fmu.median_s / mono.median_s;
+    let ratio = paired_ratio(&fmu, &mono);
+    let exact_report = match &exact {
+        Some(e) => json!({
+            "timing": e.json(steps, seconds),
+            "overrides": "kinematics = \"exact\" on every fes_bike instance",
+        }),
+        None => Value::Null,
+    };
+    let baseline_report = match (&baseline, &args.baseline_fmu_dir) {
+        (Some(b), Some(dir)) => json!({ "timing": b.json(steps, seconds), "fmu_dir": dir.display().to_string() }),
+        _ => Value::Null,
+    };
     let report = json!({
         "scenario": scenario.name,
+        "scenario_arg": name,
         "scenario_file": path.display().to_string(),
         "seconds": seconds,
         "step": scenario.step,
@@ -220,17 +306,23 @@ pub fn measure(args: &Options) -> Result<Measured> {
         "repeat": args.repeat,
         "build": if cfg!(debug_assertions) { "debug" } else { "release" },
         "cores_used": 1,
+        "interleaved": "fmu, monolithic and fmu_exact run by run (A B C A B C ...); ratios are medians of the per-run ratios",
         "fmu": { "build_s": build_s, "timing": fmu.json(steps, seconds) },
+        "fmu_exact": exact_report,
+        "fmu_baseline": baseline_report,
         "fmu_isolated": { "timing": isolated.json(steps, seconds) },
         "monolithic": { "timing": mono.json(steps, seconds) },
         "fmu_with_results": { "timing": full.json(steps, seconds) },
         "ratio_fmu_over_monolithic": ratio,
+        "ratio_of_medians_fmu_over_monolithic": fmu.median_s / mono.median_s,
         "fmi_overhead": ratio - 1.0,
         "fmi_overhead_min": fmu.min_s / mono.min_s - 1.0,
+        "speedup_over_exact": exact.as_ref().map(|e| paired_ratio(e, &fmu)),
+        "speedup_over_baseline": baseline.as_ref().map(|b| paired_ratio(b, &fmu)),
         "single_fmu": single,
         "per_instance_alone": instances,
     });
-    Ok(Measured { scenario_file: path, fmu_dir, report, bike })
+    Ok(Measured { scenario_file: path, fmu_dir, report, bike, replays })
 }
 
 /// One instance replayed alone with the inputs it received in the co-simulation.
@@ -354,17 +446,19 @@ fn replay(args: &Options, scenario: &Scenario, inst: &str, fmu_dir: &Path, outpu
 }
 
 /// Each instance alone through its FMU with its recorded inputs: where the step time goes.
-fn per_instance(args: &Options, scenario: &Scenario, fmu_dir: &Path) -> Result<Value> {
+fn per_instance(args: &Options, scenario: &Scenario, fmu_dir: &Path) -> Result<(Value, Vec<(String, Replay)>)> {
     let models = scenario.models();
     let mut out = serde_json::Map::new();
+    let mut replays = Vec::new();
     for (inst, model) in &models {
         let r = replay(args, scenario, inst, fmu_dir, &[])?;
         out.insert(
             inst.clone(),
             json!({ "model": model, "timing": r.timing.json(r.scenario.steps, r.scenario.steps as f64 * r.scenario.step) }),
         );
+        replays.push((inst.clone(), r));
     }
-    Ok(Value::Object(out))
+    Ok((Value::Object(out), replays))
 }
 
 /// The outputs of `fes_bike` its replay records ([`Replay::final_values`], in this order).

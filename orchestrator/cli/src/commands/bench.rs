@@ -38,6 +38,14 @@ pub struct Args {
     /// Skip the FMPy comparison.
     #[arg(long)]
     pub no_fmpy: bool,
+    /// Also time the FMUs in DIR (another build's, say the previous release's), interleaved
+    /// with this build's: a before/after in one run.
+    #[arg(long, value_name = "DIR")]
+    pub baseline_fmu_dir: Option<PathBuf>,
+    /// Write the performance table into this markdown file, between its
+    /// `<!-- results:performance -->` markers (the README's).
+    #[arg(long, value_name = "FILE")]
+    pub write: Option<PathBuf>,
 }
 
 /// Entry point of `fescycle bench`: measure in this process, then FMPy and the long run,
@@ -49,12 +57,15 @@ pub fn main(args: Args) -> Result<()> {
         repeat: args.repeat,
         out: args.out,
         fmu_dir: args.fmu_dir,
+        baseline_fmu_dir: args.baseline_fmu_dir,
     };
     let m = bench::measure(&opts)?;
     let mut report = m.report;
+    let python = fmpy::python(args.python.as_deref(), args.no_fmpy);
     if let Some(bike) = &m.bike {
-        fmpy::compare(bike, args.python.as_deref(), args.no_fmpy, opts.repeat, &mut report["single_fmu"])?;
+        fmpy::compare(bike, &python, opts.repeat, &mut report["single_fmu"])?;
     }
+    fmpy::compare_each(&m.replays, &python, opts.repeat, &mut report["per_instance_alone"])?;
     report["peak_memory"] = if args.long {
         peak_memory::long_run(&opts.out, &m.scenario_file, args.long_seconds, &m.fmu_dir)?
     } else {
@@ -65,5 +76,9 @@ pub fn main(args: Args) -> Result<()> {
     std::fs::write(&file, text).map_err(|e| Error::io(&file, "write the benchmark results", e))?;
     print!("{}", table::render(&report));
     println!("{}", file.display());
+    if let Some(md) = &args.write {
+        crate::readme::write_sections(md, &[("performance", table::markdown(&report))])?;
+        println!("{}", md.display());
+    }
     Ok(())
 }
