@@ -29,10 +29,11 @@
 //! FMU parameter `kinematics`: `tabulated` (default) or `exact` (the direct computation in
 //! every stage, as before the table).
 
-use crate::kinematics::{LegKinematics, Pose};
+use crate::kinematics::{Geometry, LegKinematics, Pose};
 use crate::passive::PassiveParams;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 fmi2_export::modes! {
     /// How a Runge-Kutta stage gets the crank angle's terms (FMU parameter `kinematics`).
@@ -144,7 +145,59 @@ fn periodic_rows<const C: usize>(nodes: Vec<[f64; C]>) -> Box<[[f64; C]]> {
     rows.into_boxed_slice()
 }
 
+/// What a table depends on, bit for bit: the geometry, the passive model (its elastic
+/// moments; the damping is applied per stage, not tabulated) and gravity.
+type TableKey = [u64; 11];
+
+fn table_key(g: &Geometry, passive: &PassiveParams, gravity: f64) -> TableKey {
+    let f = [
+        g.body_height,
+        g.body_mass,
+        g.trunk_recline,
+        g.crank_x,
+        g.crank_y,
+        g.crank_length,
+        g.pedal_forward_offset,
+        g.crank_assembly_inertia,
+        g.min_knee_flexion,
+        gravity,
+    ];
+    let mut k = [0u64; 11];
+    for (o, x) in k.iter_mut().zip(f) {
+        *o = x.to_bits();
+    }
+    k[10] = passive.model as u64;
+    k
+}
+
+/// Tables most recently built in this process, newest last: a sweep or an optimisation that
+/// changes the controller only, `fmi2Reset` between runs and the initialisation-mode outputs
+/// (computed on a copy of the model) reuse the table instead of building it again.
+static RECENT: std::sync::Mutex<Vec<(TableKey, Arc<CrankTable>)>> = std::sync::Mutex::new(Vec::new());
+/// Tables [`RECENT`] keeps (one per geometry a parallel sweep has in flight, with room).
+const RECENT_TABLES: usize = 16;
+
 impl CrankTable {
+    /// The table of this geometry, passive model and gravity: a recent one when the same
+    /// three were used before in this process, else a new one.
+    pub fn shared(g: &Geometry, kin: &LegKinematics, passive: &PassiveParams, gravity: f64) -> Arc<CrankTable> {
+        let key = table_key(g, passive, gravity);
+        // a poisoned lock (a panic elsewhere while it was held) only loses the cache
+        if let Ok(recent) = RECENT.lock() {
+            if let Some((_, t)) = recent.iter().rev().find(|(k, _)| *k == key) {
+                return Arc::clone(t);
+            }
+        }
+        let table = Arc::new(CrankTable::new(kin, passive, gravity));
+        if let Ok(mut recent) = RECENT.lock() {
+            if recent.len() >= RECENT_TABLES {
+                recent.remove(0);
+            }
+            recent.push((key, Arc::clone(&table)));
+        }
+        table
+    }
+
     pub fn new(kin: &LegKinematics, passive: &PassiveParams, gravity: f64) -> CrankTable {
         let h = TAU / TABLE_NODES as f64;
         let (terms, configuration): (Vec<[f64; 8]>, Vec<[f64; 5]>) = (0..TABLE_NODES)
@@ -213,7 +266,6 @@ impl CrankTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::Geometry;
     use crate::passive::PassiveModel;
 
     /// Both tables' values side by side: the terms, then the configuration.
@@ -268,6 +320,26 @@ mod tests {
                 assert!(*w < 2e-12, "term {c} at {g:?}: relative error {w:e}");
             }
         }
+    }
+
+    #[test]
+    fn the_same_geometry_shares_its_table_and_another_does_not() {
+        let (g, passive) = (Geometry::default(), PassiveParams::default());
+        let kin = LegKinematics::new(&g);
+        let a = CrankTable::shared(&g, &kin, &passive, 9.81);
+        let b = CrankTable::shared(&g, &kin, &passive, 9.81);
+        assert!(Arc::ptr_eq(&a, &b));
+        assert_eq!(*a, CrankTable::new(&kin, &passive, 9.81));
+        let g2 = Geometry { crank_x: 0.65, ..g };
+        let c = CrankTable::shared(&g2, &LegKinematics::new(&g2), &passive, 9.81);
+        assert!(!Arc::ptr_eq(&a, &c) && *a != *c);
+        let d = CrankTable::shared(&g, &kin, &passive, 0.0);
+        assert!(!Arc::ptr_eq(&a, &d));
+        // the damping is not in the table
+        let damped = PassiveParams { knee_damping: 3.0, ..passive };
+        assert!(Arc::ptr_eq(&a, &CrankTable::shared(&g, &kin, &damped, 9.81)));
+        let none = PassiveParams { model: PassiveModel::None, ..passive };
+        assert!(!Arc::ptr_eq(&a, &CrankTable::shared(&g, &kin, &none, 9.81)));
     }
 
     #[test]

@@ -159,9 +159,9 @@ pub struct Plant {
     /// flywheel).
     pub(crate) i_f: f64,
     pub(crate) i_fr: f64,
-    /// The tabulated crank terms (`kinematics = tabulated`): built by [`Plant::new`], shared
-    /// by clones (FMU states), not serialized (rebuilt at the first evaluation after a
-    /// deserialized state).
+    /// The tabulated crank terms (`kinematics = tabulated`): taken by [`Plant::new`] (from
+    /// [`CrankTable::shared`]), shared by clones (FMU states), not serialized (taken again at
+    /// the first evaluation after a deserialized state).
     #[serde(skip)]
     table: TableCell,
 }
@@ -189,7 +189,7 @@ impl Plant {
         let i_fr = if p.flywheel.enabled { p.flywheel.referred_inertia() } else { 0.0 };
         let table = TableCell::default();
         if p.kinematics == Kinematics::Tabulated {
-            let _ = table.0.set(std::sync::Arc::new(CrankTable::new(&kin, &p.passive, p.gravity)));
+            let _ = table.0.set(CrankTable::shared(&p.geometry, &kin, &p.passive, p.gravity));
         }
         let mut plant = Plant { p, kin, x, clutch: Clutch::released(), energy0: 0.0, time: 0.0, i_f, i_fr, table };
         plant.energy0 = plant.energy().total;
@@ -204,7 +204,7 @@ impl Plant {
     /// deserialized state.
     #[inline]
     fn table(&self) -> &CrankTable {
-        self.table.0.get_or_init(|| std::sync::Arc::new(CrankTable::new(&self.kin, &self.p.passive, self.p.gravity)))
+        self.table.0.get_or_init(|| CrankTable::shared(&self.p.geometry, &self.kin, &self.p.passive, self.p.gravity))
     }
 
     /// The crank angle's terms at `theta` the way `kinematics` says (see
