@@ -98,8 +98,16 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Every scalar variable. Value references must be unique.
     const VARIABLES: &'static [Variable];
 
-    /// The model before initialisation (called at fmi2Instantiate and fmi2Reset).
+    /// The model before initialisation (called at fmi2Instantiate; fmi2Reset calls
+    /// [`Model::reset`]).
     fn new() -> Self;
+
+    /// fmi2Reset: back to the model before initialisation. By default [`Model::new`]; a model
+    /// may keep what depends on nothing but parameters it checks again at the next
+    /// initialisation (a table built from them, say).
+    fn reset(&mut self) {
+        *self = Self::new();
+    }
 
     /// fmi2ExitInitializationMode: validate the parameters (an `Err` names the parameter,
     /// its value and why it is invalid), build what stepping needs, and write every output

@@ -98,7 +98,6 @@ fn plant_eval_exact(b: divan::Bencher) {
 #[divan::bench(name = "crank table built at initialisation (1024 exact poses)")]
 fn table_build(b: divan::Bencher) {
     let g = fmu_bike::kinematics::Geometry::default();
-    let kin = fmu_bike::kinematics::LegKinematics::new(&g);
     let passive = fmu_bike::passive::PassiveParams::default();
-    b.bench_local(|| black_box(CrankTable::new(&kin, &passive, 9.81)));
+    b.bench_local(|| black_box(CrankTable::new(&g, &passive, 9.81)));
 }

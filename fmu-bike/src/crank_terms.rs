@@ -122,6 +122,8 @@ impl Configuration {
 /// sampled over one revolution, interpolated by periodic quintics.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CrankTable {
+    /// What it was built from.
+    key: TableKey,
     /// Nodes per radian.
     scale: f64,
     /// Node `k` of the revolution at row `k + 2`; rows 0, 1 repeat nodes N - 2, N - 1 and rows
@@ -170,35 +172,30 @@ fn table_key(g: &Geometry, passive: &PassiveParams, gravity: f64) -> TableKey {
     k
 }
 
-/// Tables most recently built in this process, newest last: a sweep or an optimisation that
-/// changes the controller only, `fmi2Reset` between runs and the initialisation-mode outputs
-/// (computed on a copy of the model) reuse the table instead of building it again.
-static RECENT: std::sync::Mutex<Vec<(TableKey, Arc<CrankTable>)>> = std::sync::Mutex::new(Vec::new());
-/// Tables [`RECENT`] keeps (one per geometry a parallel sweep has in flight, with room).
-const RECENT_TABLES: usize = 16;
-
 impl CrankTable {
-    /// The table of this geometry, passive model and gravity: a recent one when the same
-    /// three were used before in this process, else a new one.
-    pub fn shared(g: &Geometry, kin: &LegKinematics, passive: &PassiveParams, gravity: f64) -> Arc<CrankTable> {
+    /// The table of this geometry, passive model and gravity: `previous` when it was built
+    /// from the same three (the FMU keeps its table over `fmi2Reset`, so a sweep's next run
+    /// does not build it again), else a new one. (Not a process-wide cache: statics of a
+    /// library an importer unloads are never freed.)
+    pub fn reuse_or_build(
+        previous: Option<&Arc<CrankTable>>,
+        g: &Geometry,
+        passive: &PassiveParams,
+        gravity: f64,
+    ) -> Arc<CrankTable> {
         let key = table_key(g, passive, gravity);
-        // a poisoned lock (a panic elsewhere while it was held) only loses the cache
-        if let Ok(recent) = RECENT.lock() {
-            if let Some((_, t)) = recent.iter().rev().find(|(k, _)| *k == key) {
-                return Arc::clone(t);
-            }
+        match previous {
+            Some(t) if t.key == key => Arc::clone(t),
+            _ => Arc::new(CrankTable::build(&LegKinematics::new(g), passive, gravity, key)),
         }
-        let table = Arc::new(CrankTable::new(kin, passive, gravity));
-        if let Ok(mut recent) = RECENT.lock() {
-            if recent.len() >= RECENT_TABLES {
-                recent.remove(0);
-            }
-            recent.push((key, Arc::clone(&table)));
-        }
-        table
     }
 
-    pub fn new(kin: &LegKinematics, passive: &PassiveParams, gravity: f64) -> CrankTable {
+    /// A new table.
+    pub fn new(g: &Geometry, passive: &PassiveParams, gravity: f64) -> CrankTable {
+        CrankTable::build(&LegKinematics::new(g), passive, gravity, table_key(g, passive, gravity))
+    }
+
+    fn build(kin: &LegKinematics, passive: &PassiveParams, gravity: f64, key: TableKey) -> CrankTable {
         let h = TAU / TABLE_NODES as f64;
         let (terms, configuration): (Vec<[f64; 8]>, Vec<[f64; 5]>) = (0..TABLE_NODES)
             .map(|k| {
@@ -206,7 +203,7 @@ impl CrankTable {
                 (t.to_array(), Configuration::of(&pose).to_array())
             })
             .unzip();
-        CrankTable { scale: 1.0 / h, terms: periodic_rows(terms), configuration: periodic_rows(configuration) }
+        CrankTable { key, scale: 1.0 / h, terms: periodic_rows(terms), configuration: periodic_rows(configuration) }
     }
 
     /// The first of the six rows around `theta` = node k + t (`0 <= t < 1`), and the
@@ -280,7 +277,7 @@ mod tests {
     /// to each channel's range over the revolution.
     fn worst_relative_error(g: &Geometry, passive: &PassiveParams) -> [f64; 13] {
         let kin = LegKinematics::new(g);
-        let table = CrankTable::new(&kin, passive, 9.81);
+        let table = CrankTable::new(g, passive, 9.81);
         let samples: Vec<(f64, [f64; 13])> = (0..TABLE_NODES * 5)
             .map(|i| {
                 let th = (i as f64 + 0.37) * TAU / (TABLE_NODES * 5) as f64;
@@ -323,30 +320,27 @@ mod tests {
     }
 
     #[test]
-    fn the_same_geometry_shares_its_table_and_another_does_not() {
+    fn a_table_is_reused_for_the_same_geometry_only() {
         let (g, passive) = (Geometry::default(), PassiveParams::default());
-        let kin = LegKinematics::new(&g);
-        let a = CrankTable::shared(&g, &kin, &passive, 9.81);
-        let b = CrankTable::shared(&g, &kin, &passive, 9.81);
-        assert!(Arc::ptr_eq(&a, &b));
-        assert_eq!(*a, CrankTable::new(&kin, &passive, 9.81));
+        let a = CrankTable::reuse_or_build(None, &g, &passive, 9.81);
+        assert!(Arc::ptr_eq(&a, &CrankTable::reuse_or_build(Some(&a), &g, &passive, 9.81)));
+        assert_eq!(*a, CrankTable::new(&g, &passive, 9.81));
         let g2 = Geometry { crank_x: 0.65, ..g };
-        let c = CrankTable::shared(&g2, &LegKinematics::new(&g2), &passive, 9.81);
-        assert!(!Arc::ptr_eq(&a, &c) && *a != *c);
-        let d = CrankTable::shared(&g, &kin, &passive, 0.0);
-        assert!(!Arc::ptr_eq(&a, &d));
+        let c = CrankTable::reuse_or_build(Some(&a), &g2, &passive, 9.81);
+        assert!(!Arc::ptr_eq(&a, &c) && *c == CrankTable::new(&g2, &passive, 9.81));
+        assert!(!Arc::ptr_eq(&a, &CrankTable::reuse_or_build(Some(&a), &g, &passive, 0.0)));
         // the damping is not in the table
         let damped = PassiveParams { knee_damping: 3.0, ..passive };
-        assert!(Arc::ptr_eq(&a, &CrankTable::shared(&g, &kin, &damped, 9.81)));
+        assert!(Arc::ptr_eq(&a, &CrankTable::reuse_or_build(Some(&a), &g, &damped, 9.81)));
         let none = PassiveParams { model: PassiveModel::None, ..passive };
-        assert!(!Arc::ptr_eq(&a, &CrankTable::shared(&g, &kin, &none, 9.81)));
+        assert!(!Arc::ptr_eq(&a, &CrankTable::reuse_or_build(Some(&a), &g, &none, 9.81)));
     }
 
     #[test]
     fn a_node_gives_the_exact_value() {
         let kin = LegKinematics::new(&Geometry::default());
         let passive = PassiveParams::default();
-        let table = CrankTable::new(&kin, &passive, 9.81);
+        let table = CrankTable::new(&Geometry::default(), &passive, 9.81);
         for k in [0usize, 1, TABLE_NODES / 2, TABLE_NODES - 1] {
             let th = k as f64 * TAU / TABLE_NODES as f64;
             let (exact, pose) = CrankTerms::exact(&kin, &passive, 9.81, th);

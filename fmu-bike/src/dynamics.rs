@@ -159,9 +159,9 @@ pub struct Plant {
     /// flywheel).
     pub(crate) i_f: f64,
     pub(crate) i_fr: f64,
-    /// The tabulated crank terms (`kinematics = tabulated`): taken by [`Plant::new`] (from
-    /// [`CrankTable::shared`]), shared by clones (FMU states), not serialized (taken again at
-    /// the first evaluation after a deserialized state).
+    /// The tabulated crank terms (`kinematics = tabulated`): built (or reused) by
+    /// [`Plant::reusing`], shared by clones (FMU states), not serialized (built again at the
+    /// first evaluation after a deserialized state).
     #[serde(skip)]
     table: TableCell,
 }
@@ -179,6 +179,12 @@ impl PartialEq for TableCell {
 
 impl Plant {
     pub fn new(p: PlantParams) -> Result<Self, String> {
+        Plant::reusing(p, None)
+    }
+
+    /// [`Plant::new`], taking `table` as its crank table when it was built from the same
+    /// geometry, passive model and gravity (see [`CrankTable::reuse_or_build`]).
+    pub fn reusing(p: PlantParams, table: Option<&std::sync::Arc<CrankTable>>) -> Result<Self, String> {
         p.validate()?;
         let kin = LegKinematics::new(&p.geometry);
         let mut x = [0.0; N];
@@ -187,11 +193,11 @@ impl Plant {
         x[WF] = if p.flywheel.enabled { p.initial_flywheel_speed } else { 0.0 };
         let i_f = if p.flywheel.enabled { p.flywheel.inertia() } else { 0.0 };
         let i_fr = if p.flywheel.enabled { p.flywheel.referred_inertia() } else { 0.0 };
-        let table = TableCell::default();
+        let cell = TableCell::default();
         if p.kinematics == Kinematics::Tabulated {
-            let _ = table.0.set(CrankTable::shared(&p.geometry, &kin, &p.passive, p.gravity));
+            let _ = cell.0.set(CrankTable::reuse_or_build(table, &p.geometry, &p.passive, p.gravity));
         }
-        let mut plant = Plant { p, kin, x, clutch: Clutch::released(), energy0: 0.0, time: 0.0, i_f, i_fr, table };
+        let mut plant = Plant { p, kin, x, clutch: Clutch::released(), energy0: 0.0, time: 0.0, i_f, i_fr, table: cell };
         plant.energy0 = plant.energy().total;
         Ok(plant)
     }
@@ -204,7 +210,12 @@ impl Plant {
     /// deserialized state.
     #[inline]
     fn table(&self) -> &CrankTable {
-        self.table.0.get_or_init(|| CrankTable::shared(&self.p.geometry, &self.kin, &self.p.passive, self.p.gravity))
+        self.table.0.get_or_init(|| CrankTable::reuse_or_build(None, &self.p.geometry, &self.p.passive, self.p.gravity))
+    }
+
+    /// The crank table, once built (`kinematics = tabulated`), for a later plant to reuse.
+    pub fn crank_table(&self) -> Option<&std::sync::Arc<CrankTable>> {
+        self.table.0.get()
     }
 
     /// The crank angle's terms at `theta` the way `kinematics` says (see

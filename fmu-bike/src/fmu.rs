@@ -11,7 +11,7 @@
 //! name and no allocation while stepping.
 
 use crate::clutch::{ClutchModel, Coupling};
-use crate::crank_terms::Kinematics;
+use crate::crank_terms::{CrankTable, Kinematics};
 use crate::dynamics::{DriveMode, Inputs, Plant, PlantParams, TH, THF, W, WF};
 use crate::integrator::Order;
 use crate::passive::PassiveModel;
@@ -190,6 +190,10 @@ fmi2_export::fmu_variables! {
 #[derive(Clone, Serialize, Deserialize)]
 pub struct BikeFmu {
     plant: Option<Plant>,
+    /// The last plant's crank table, kept over `fmi2Reset` so that the next initialisation
+    /// with the same geometry reuses it (sweeps and optimisations reset between runs).
+    #[serde(skip)]
+    table: Option<std::sync::Arc<CrankTable>>,
 }
 
 /// Read every parameter into [`PlantParams`] (initialisation only).
@@ -259,12 +263,17 @@ impl Model for BikeFmu {
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn new() -> Self {
-        BikeFmu { plant: None }
+        BikeFmu { plant: None, table: None }
+    }
+
+    fn reset(&mut self) {
+        self.plant = None;
     }
 
     fn initialize(&mut self, values: &mut Values, start_time: f64, _ctx: &mut Context) -> Result<(), String> {
         let params = read_params(values)?;
-        let mut plant = Plant::new(params)?;
+        let mut plant = Plant::reusing(params, self.table.as_ref())?;
+        self.table = plant.crank_table().cloned();
         plant.time = start_time;
         let u = read_inputs(values).map_err(|e| e.join("; "))?;
         u.validate()?;

@@ -1,7 +1,8 @@
 //! Integrator order, exact handling of non-multiple communication steps, drive mode.
 
 use crate::common::*;
-use fmi2_export::Status;
+use fmi2_export::{Instance, Status};
+use fmu_bike::fmu::BikeFmu;
 use fmu_bike::fmu::vr;
 use fmu_bike::kinematics::{Geometry, LegKinematics};
 
@@ -126,4 +127,35 @@ fn uneven_communication_steps_cover_time_exactly() {
     let a = run(&[0.0013, 0.0007, 0.00255, 0.00045]); // 5 ms in odd pieces
     let b = run(&[0.005]);
     assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+}
+
+/// The crank table is kept over fmi2Reset: the next initialisation with the same geometry
+/// reuses it (a sweep of the controller builds it once), another geometry gets its own, and
+/// either run gives what a new instance gives.
+#[test]
+fn the_crank_table_is_reused_after_a_reset_with_the_same_geometry() {
+    let table = |inst: &Instance<BikeFmu>| std::sync::Arc::clone(inst.model().plant().unwrap().crank_table().unwrap());
+    let run = |inst: &mut Instance<BikeFmu>| {
+        let mut t = 0.0;
+        for _ in 0..200 {
+            assert_eq!(inst.do_step(t, 0.005), Status::Ok);
+            t += 0.005;
+        }
+        real(inst, vr::crank_angle_unwrapped)
+    };
+    let mut inst = new_init(&[P::R(vr::initial_crank_speed, 3.0)]);
+    let first = table(&inst);
+    let a = run(&mut inst);
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(init(&mut inst, &[P::R(vr::initial_crank_speed, 3.0), P::R(vr::knee_damping, 0.5)]), Status::Ok);
+    assert!(std::sync::Arc::ptr_eq(&first, &table(&inst)), "the damping is not in the table: reused");
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(init(&mut inst, &[P::R(vr::initial_crank_speed, 3.0)]), Status::Ok);
+    assert!(std::sync::Arc::ptr_eq(&first, &table(&inst)));
+    assert_eq!(run(&mut inst), a, "the reused table gives the same run");
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(init(&mut inst, &[P::R(vr::initial_crank_speed, 3.0), P::R(vr::crank_x, 0.65)]), Status::Ok);
+    assert!(!std::sync::Arc::ptr_eq(&first, &table(&inst)), "another geometry, another table");
+    let mut fresh = new_init(&[P::R(vr::initial_crank_speed, 3.0), P::R(vr::crank_x, 0.65)]);
+    assert_eq!(run(&mut inst), run(&mut fresh));
 }

@@ -77,7 +77,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Status {
         let r = catch_unwind(AssertUnwindSafe(|| {
             self.values = Values::from_variables(M::VARIABLES);
-            self.model = M::new();
+            self.model.reset();
         }));
         self.state = State::Instantiated;
         self.start_time = 0.0;
