@@ -21,12 +21,19 @@
 use serde::{Deserialize, Serialize};
 
 /// Regularised Coulomb friction torque `t0 * tanh(w / ws)`.
+///
+/// Beyond |w / ws| = 20, tanh is 1 to the last bit (1 - tanh(20) = 8.5e-18, below half a unit
+/// in the last place of 1, 5.6e-17), so the call is skipped there: the pedalling crank is
+/// always there (ws = 0.01 rad/s by default).
 #[inline]
 pub fn smooth_friction(t0: f64, w: f64, ws: f64) -> f64 {
+    let x = w / ws;
     if t0 == 0.0 {
         0.0
+    } else if x.abs() > 20.0 {
+        t0 * 1f64.copysign(x)
     } else {
-        t0 * (w / ws).tanh()
+        t0 * x.tanh()
     }
 }
 
@@ -86,5 +93,23 @@ impl FlywheelParams {
     /// Inertia referred to the crank, `I_f / R^2` (eq. 5.11 with h = 1).
     pub fn referred_inertia(&self) -> f64 {
         self.inertia() / (self.gear_ratio * self.gear_ratio)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_saturated_friction_is_tanh_to_the_last_bit() {
+        for k in 0..20000 {
+            let x = 19.0 + k as f64 * 1e-3;
+            for w in [x, -x] {
+                assert_eq!(smooth_friction(0.3, w * 0.01, 0.01), 0.3 * (w * 0.01 / 0.01).tanh(), "w/ws = {w}");
+            }
+        }
+        assert_eq!(smooth_friction(0.3, f64::INFINITY, 0.01), 0.3);
+        assert!(smooth_friction(0.3, f64::NAN, 0.01).is_nan());
+        assert_eq!(smooth_friction(0.0, 5.0, 0.01), 0.0);
     }
 }
