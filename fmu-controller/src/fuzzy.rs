@@ -282,14 +282,15 @@ impl RuleBase {
         Ok(())
     }
 
-    /// Firing strength of every rule for crisp inputs `x` (length `n_inputs`).
+    /// Firing strength of every rule for crisp inputs `x` (length `n_inputs`), handed to
+    /// `each(rule, strength)` in rule order (no array of strengths to fill and read back).
     #[inline]
-    fn fire(&self, x: &[f64], w: &mut [f64; MAX_RULES]) {
+    fn fire_each(&self, x: &[f64], mut each: impl FnMut(&Rule, f64)) {
         let mut mu = [[0.0; MAX_SETS]; MAX_INPUTS];
         for i in 0..self.n_inputs {
             self.inputs[i].fuzzify(x[i], &mut mu[i]);
         }
-        for (r, rule) in self.rules[..self.n_rules].iter().enumerate() {
+        for rule in &self.rules[..self.n_rules] {
             let mut s = 1.0_f64;
             for (&a, mu_i) in rule.antecedent.iter().zip(mu.iter()).take(self.n_inputs) {
                 if a != ANY {
@@ -300,8 +301,18 @@ impl RuleBase {
                     };
                 }
             }
-            w[r] = s;
+            each(rule, s);
         }
+    }
+
+    /// Firing strength of every rule for crisp inputs `x`, into `w`.
+    #[cfg(test)]
+    fn fire(&self, x: &[f64], w: &mut [f64; MAX_RULES]) {
+        let mut r = 0;
+        self.fire_each(x, |_, s| {
+            w[r] = s;
+            r += 1;
+        });
     }
 }
 
@@ -357,13 +368,11 @@ impl Mamdani {
     /// it of their firing strengths.
     #[inline]
     fn clip_levels(&self, x: &[f64]) -> [f64; MAX_SETS] {
-        let mut w = [0.0; MAX_RULES];
-        self.base.fire(x, &mut w);
         let mut clip = [0.0_f64; MAX_SETS];
-        for (r, rule) in self.base.rules[..self.base.n_rules].iter().enumerate() {
+        self.base.fire_each(x, |rule, s| {
             let k = rule.consequent as usize;
-            clip[k] = clip[k].max(w[r]);
-        }
+            clip[k] = clip[k].max(s);
+        });
         clip
     }
 
@@ -463,13 +472,11 @@ impl Sugeno {
 
     /// sum(w_i z_i) / sum(w_i) (eq. A.9); 0 when no rule fires.
     pub fn eval(&self, x: &[f64]) -> f64 {
-        let mut w = [0.0; MAX_RULES];
-        self.base.fire(x, &mut w);
         let (mut num, mut den) = (0.0, 0.0);
-        for (r, rule) in self.base.rules[..self.base.n_rules].iter().enumerate() {
-            num += w[r] * self.consequents[rule.consequent as usize];
-            den += w[r];
-        }
+        self.base.fire_each(x, |rule, s| {
+            num += s * self.consequents[rule.consequent as usize];
+            den += s;
+        });
         if den > 0.0 {
             num / den
         } else {
