@@ -320,16 +320,8 @@ impl RuleBase {
 const LANES: usize = 8;
 /// A row of the membership table: the universe padded with zero membership to whole lanes.
 const ROW: usize = UNIVERSE_POINTS.div_ceil(LANES) * LANES;
-/// The point index `n` as a number, for the centroid's first moment.
-const INDEX: [f64; ROW] = {
-    let mut a = [0.0; ROW];
-    let mut n = 0;
-    while n < ROW {
-        a[n] = n as f64;
-        n += 1;
-    }
-    a
-};
+/// The middle point `M = (N - 1) / 2` of the output universe.
+const MID: usize = (UNIVERSE_POINTS - 1) / 2;
 
 /// Mamdani system: min implication, max aggregation, centroid defuzzification.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -359,9 +351,8 @@ impl Mamdani {
     /// a symmetric universe are exact negatives.
     #[inline]
     fn point(output: &FuzzyInput, n: usize) -> f64 {
-        let mid = (UNIVERSE_POINTS - 1) / 2;
         let step = (output.hi - output.lo) / (UNIVERSE_POINTS - 1) as f64;
-        0.5 * (output.lo + output.hi) + (n as f64 - mid as f64) * step
+        0.5 * (output.lo + output.hi) + (n as f64 - MID as f64) * step
     }
 
     /// Clip level of each output set for crisp inputs `x`: the max over the rules concluding
@@ -386,10 +377,13 @@ impl Mamdani {
     /// sign). When no rule fires the output is the middle of the universe.
     pub fn eval(&self, x: &[f64]) -> f64 {
         let clip = self.clip_levels(x);
-        let active = clip[..self.output.n].iter().filter(|&&c| c > 0.0).count();
-        let mut sets = [(0.0_f64, 0_usize); MAX_SETS];
-        for (slot, (k, &c)) in sets.iter_mut().zip(clip[..self.output.n].iter().enumerate().filter(|(_, &c)| c > 0.0)) {
-            *slot = (c, k * ROW);
+        // the sets that fire: clip level and first row of the table
+        let (mut sets, mut active) = ([(0.0_f64, 0_usize); MAX_SETS], 0);
+        for (k, &c) in clip[..self.output.n].iter().enumerate() {
+            if c > 0.0 {
+                sets[active] = (c, k * ROW);
+                active += 1;
+            }
         }
         let sets = &sets[..active];
         // Lane by lane, the aggregated membership max_k min(c_k, mu_k(y_n)) of a block of
@@ -410,7 +404,6 @@ impl Mamdani {
         // sum_k k (mu_{M+k} - mu_{M-k}): an aggregate symmetric about the middle (both inputs
         // at the middle of their universes) gives exactly the middle of the output universe,
         // whatever the rounding, so an output that is 0 by symmetry is 0.
-        const MID: usize = (UNIVERSE_POINTS - 1) / 2;
         let (mut mass, mut moment) = ([0.0; LANES], [0.0; LANES]);
         for a in agg.chunks_exact(LANES) {
             for j in 0..LANES {
@@ -418,7 +411,7 @@ impl Mamdani {
             }
         }
         for k in 1..=MID {
-            moment[k % LANES] += INDEX[k] * (agg[MID + k] - agg[MID - k]);
+            moment[k % LANES] += k as f64 * (agg[MID + k] - agg[MID - k]);
         }
         let (den, first) = (mass.iter().sum::<f64>(), moment.iter().sum::<f64>());
         let (lo, hi) = (self.output.lo, self.output.hi);
@@ -586,17 +579,23 @@ mod tests {
         assert_abs_diff_eq!(m.eval(&[0.25]), 0.1 / 0.2375, epsilon = 1e-12);
     }
 
-    #[test]
-    fn the_lane_sums_match_the_sequential_centroid() {
-        // a 7-set Gaussian output over an asymmetric universe, two inputs of 7 sets, 49 rules
+    /// Two inputs of 7 Gaussian sets on [-20, 20] and [-5, 5], 49 rules concluding
+    /// `consequent(i, j)`, a 7-set Gaussian output on [lo, hi].
+    fn seven_by_seven(consequent: impl Fn(u8, u8) -> u8, lo: f64, hi: f64) -> Mamdani {
         let inputs = [FuzzyInput::gaussian_partition(7, -20.0, 20.0), FuzzyInput::gaussian_partition(7, -5.0, 5.0)];
         let mut base = RuleBase::new(&inputs, AndOp::Min);
         for i in 0..7u8 {
             for j in 0..7u8 {
-                base.add_rule(&[i, j], ((i + j) / 2).min(6), 7).unwrap();
+                base.add_rule(&[i, j], consequent(i, j), 7).unwrap();
             }
         }
-        let m = Mamdani::new(base, FuzzyInput::gaussian_partition(7, -3.0, 500.0));
+        Mamdani::new(base, FuzzyInput::gaussian_partition(7, lo, hi))
+    }
+
+    #[test]
+    fn the_lane_sums_match_the_sequential_centroid() {
+        // an asymmetric output universe
+        let m = seven_by_seven(|i, j| ((i + j) / 2).min(6), -3.0, 500.0);
         let mut worst = 0.0_f64;
         for a in -25..=25 {
             for b in -12..=12 {
@@ -611,14 +610,7 @@ mod tests {
     #[test]
     fn a_symmetric_aggregate_gives_exactly_the_middle() {
         // consequent = the first input's set: mirror-symmetric rules on symmetric universes
-        let inputs = [FuzzyInput::gaussian_partition(7, -20.0, 20.0), FuzzyInput::gaussian_partition(7, -5.0, 5.0)];
-        let mut base = RuleBase::new(&inputs, AndOp::Min);
-        for i in 0..7u8 {
-            for j in 0..7u8 {
-                base.add_rule(&[i, j], i, 7).unwrap();
-            }
-        }
-        let m = Mamdani::new(base, FuzzyInput::gaussian_partition(7, -1.0, 1.0));
+        let m = seven_by_seven(|i, _| i, -1.0, 1.0);
         assert_eq!(m.eval(&[0.0, 0.0]), 0.0);
         assert_eq!(m.eval(&[0.0, 3.7]), 0.0);
         // and the point-by-point sum leaves a residue here, or does not: either way within 1e-15
