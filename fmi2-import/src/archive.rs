@@ -14,16 +14,51 @@ use libloading::Library;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// The FMI 2.0 platform folder of this build (`binaries/<platform>/`).
-pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
+/// The platform folder of this build (`binaries/<platform>/`). FMI 2.0 names win32/64,
+/// linux32/64 and darwin32/64 (section 2.4 of the standard), all of them x86; for 64-bit ARM
+/// it names nothing, and this build reads the FMI 3.0 platform tuple (`aarch64-linux`,
+/// `aarch64-darwin`), which the FMUs of this project carry and FMPy's FMI 3.0 importer reads.
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
     "linux64"
-} else if cfg!(all(target_os = "macos")) {
-    "darwin64"
-} else if cfg!(all(target_os = "windows", target_pointer_width = "64")) {
+} else if cfg!(all(target_os = "linux", target_arch = "aarch64")) {
+    "aarch64-linux"
+} else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
     "win64"
+} else if cfg!(all(target_os = "macos", target_arch = "x86_64")) {
+    "darwin64"
+} else if cfg!(all(target_os = "macos", target_arch = "aarch64")) {
+    "aarch64-darwin"
 } else {
     "unsupported"
 };
+
+/// The other folder name of this build's platform, if it has one: the FMI 3.0 tuple of the
+/// x86_64 platforms (`x86_64-linux`, `x86_64-windows`, `x86_64-darwin`), which some FMI 2.0
+/// exporters use and FMPy accepts. Looked in when [`PLATFORM`]'s folder is missing.
+pub const PLATFORM_ALIAS: Option<&str> = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+    Some("x86_64-linux")
+} else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
+    Some("x86_64-windows")
+} else if cfg!(all(target_os = "macos", target_arch = "x86_64")) {
+    Some("x86_64-darwin")
+} else {
+    None
+};
+
+/// The platforms an archive has a shared library for: the folders `binaries/<platform>/`
+/// that hold a `.dll`, `.so` or `.dylib` file, each named once, in the archive's order.
+pub fn platforms_in<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let mut found: Vec<String> = Vec::new();
+    for name in names {
+        let Some(rest) = name.strip_prefix("binaries/") else { continue };
+        let Some((platform, file)) = rest.split_once('/') else { continue };
+        let is_library = [".dll", ".so", ".dylib"].iter().any(|x| file.ends_with(x)) && !file.contains('/');
+        if is_library && !platform.is_empty() && !found.iter().any(|f| f == platform) {
+            found.push(crate::clip::clip(platform).into_owned());
+        }
+    }
+    found
+}
 
 /// The shared-library suffix of this platform.
 const LIB_SUFFIX: &str = if cfg!(target_os = "windows") {
@@ -72,16 +107,29 @@ impl Fmu {
         let dir = unpack::unpack(&mut archive, "fmu", &limits).map_err(unpack_err)?;
         let info = model_info_of(path, xml)?;
 
-        let rel = format!("binaries/{PLATFORM}/{}.{LIB_SUFFIX}", info.model_identifier);
+        let rel_in = |platform: &str| format!("binaries/{platform}/{}.{LIB_SUFFIX}", info.model_identifier);
         // Resolved inside the unpacked folder (which holds no symbolic links: defence in depth).
-        let lib_path = unpack::inside(dir.path(), Path::new(&rel)).map_err(unpack_err)?.filter(|p| p.is_file());
+        let find = |rel: &str| -> std::result::Result<Option<PathBuf>, String> {
+            Ok(unpack::inside(dir.path(), Path::new(rel))?.filter(|p| p.is_file()))
+        };
+        let mut rel = rel_in(PLATFORM);
+        let mut lib_path = find(&rel).map_err(unpack_err)?;
+        if let (None, Some(alias)) = (&lib_path, PLATFORM_ALIAS) {
+            if let Some(p) = find(&rel_in(alias)).map_err(unpack_err)? {
+                (rel, lib_path) = (rel_in(alias), Some(p));
+            }
+        }
         let Some(lib_path) = lib_path else {
-            let bins: Vec<&str> =
-                names.iter().map(String::as_str).filter(|n| n.starts_with("binaries/") && !n.ends_with('/')).collect();
+            let platforms = platforms_in(names.iter().map(String::as_str));
             return Err(Error::MissingBinary {
                 fmu: path.to_path_buf(),
+                platform: PLATFORM.to_string(),
                 expected: rel,
-                available: if bins.is_empty() { "no binaries at all".into() } else { bins.join(", ") },
+                available: if platforms.is_empty() {
+                    "it has no binaries at all".into()
+                } else {
+                    format!("it has binaries for {} only", platforms.join(", "))
+                },
             });
         };
         check_elf(&lib_path).map_err(|reason| Error::LoadLibrary {
@@ -270,7 +318,24 @@ mod tests {
         let e = Fmu::open(&p).unwrap_err();
         let msg = e.to_string();
         assert!(matches!(e, Error::MissingBinary { .. }), "{msg}");
-        assert!(msg.contains("binaries/linux64/fes_bike.so") && msg.contains("binaries/win64/fes_bike.dll"), "{msg}");
+        assert!(msg.contains("no binary for this platform (linux64)"), "{msg}");
+        assert!(msg.contains("binaries/linux64/fes_bike.so") && msg.contains("it has binaries for win64 only"), "{msg}");
+    }
+
+    #[test]
+    fn the_platforms_of_an_archive_are_its_library_folders() {
+        let names = ["modelDescription.xml", "binaries/win64/m.dll", "binaries/win64/helper.dll", "binaries/aarch64-linux/m.so", "binaries/linux64/", "binaries/linux64/readme.txt", "binaries/x/y/z.so"];
+        assert_eq!(platforms_in(names), ["win64", "aarch64-linux"]);
+    }
+
+    #[test]
+    fn a_library_under_the_fmi3_tuple_of_this_platform_is_found() {
+        let Some(alias) = PLATFORM_ALIAS else { return };
+        let xml = fmi2_export::md::draft_xml::<fmu_bike::fmu::BikeFmu>("bike");
+        let lib = format!("binaries/{alias}/fes_bike.{LIB_SUFFIX}");
+        let (_d, p) = zip_with(&[("modelDescription.xml", xml.as_bytes()), (lib.as_str(), b"junk")]);
+        let msg = Fmu::open(&p).unwrap_err().to_string();
+        assert!(msg.contains(&format!("cannot load its shared library `{lib}`")), "{msg}");
     }
 
     #[test]

@@ -57,9 +57,10 @@ pub enum Error {
     #[error("{}: cannot unpack it: {reason}", path.display())]
     Unpack { path: PathBuf, reason: String },
 
-    /// The archive has no shared library for this platform.
-    #[error("{}: no binary for this platform: the archive has no `{expected}` (it holds: {available})", fmu.display())]
-    MissingBinary { fmu: PathBuf, expected: String, available: String },
+    /// The archive has no shared library for this platform; `available` says which platforms
+    /// it has libraries for.
+    #[error("{}: no binary for this platform ({platform}): the archive has no `{expected}`; {available}", fmu.display())]
+    MissingBinary { fmu: PathBuf, platform: String, expected: String, available: String },
 
     /// `dlopen` failed.
     #[error("{}: cannot load its shared library `{library}`: {reason}", fmu.display())]

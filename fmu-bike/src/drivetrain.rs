@@ -33,7 +33,7 @@ pub fn smooth_friction(t0: f64, w: f64, ws: f64) -> f64 {
     } else if x.abs() > 20.0 {
         t0 * 1f64.copysign(x)
     } else {
-        t0 * x.tanh()
+        t0 * libm::tanh(x)
     }
 }
 
@@ -105,7 +105,7 @@ mod tests {
         for k in 0..20000 {
             let x = 19.0 + k as f64 * 1e-3;
             for w in [x, -x] {
-                assert_eq!(smooth_friction(0.3, w * 0.01, 0.01), 0.3 * (w * 0.01 / 0.01).tanh(), "w/ws = {w}");
+                assert_eq!(smooth_friction(0.3, w * 0.01, 0.01), 0.3 * libm::tanh(w * 0.01 / 0.01), "w/ws = {w}");
             }
         }
         assert_eq!(smooth_friction(0.3, f64::INFINITY, 0.01), 0.3);

@@ -118,15 +118,15 @@ mod tests {
     fn smooth_roots_are_bracketed_to_the_tolerance() {
         let cases: [(f64, f64, &dyn Fn(f64) -> f64); 5] = [
             (1e-3, 0.3e-3, &|s: f64| s - 0.3e-3),
-            (1e-3, 2f64.ln() * 1e-3, &|s: f64| (s * 1e3).exp() - 2.0),
-            (1.0, 0.1f64.cbrt(), &|s: f64| s.powi(3) - 0.1),
-            (1.0, std::f64::consts::FRAC_PI_2 - 0.6, &|s: f64| -(s + 0.6).cos()),
+            (1e-3, libm::log(2f64) * 1e-3, &|s: f64| libm::exp(s * 1e3) - 2.0),
+            (1.0, libm::cbrt(0.1f64), &|s: f64| s.powi(3) - 0.1),
+            (1.0, std::f64::consts::FRAC_PI_2 - 0.6, &|s: f64| -libm::cos(s + 0.6)),
             (1.0, 0.999, &|s: f64| (s - 0.999) * (1.0 + 50.0 * s * s)),
         ];
         for (h, root, g) in cases {
             let (b, trials) = trials(h, g);
             let calls = trials.len();
-            let bisection = (h / EVENT_TOLERANCE).log2().ceil() as usize;
+            let bisection = libm::log2(h / EVENT_TOLERANCE).ceil() as usize;
             let near = trials.iter().take(10).map(|s| (s - root).abs()).fold(f64::MAX, f64::min);
             println!("root {root:.6e} in {calls} evaluations (bisection {bisection}); nearest of the first ten {near:.1e}");
             check(&b, root, g);

@@ -125,7 +125,7 @@ mod tests {
     /// error of the solution after `n` steps.
     fn observed_orders(n0: usize, err: impl Fn(usize) -> f64) -> Vec<f64> {
         let e: Vec<f64> = (0..4).map(|k| err(n0 << k)).collect();
-        e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+        e.windows(2).map(|w| libm::log2(w[0] / w[1])).collect()
     }
 
     #[test]
@@ -149,7 +149,7 @@ mod tests {
         for (order, p, n0) in [(Order::Rk4, 4.0, 50), (Order::Dp5, 5.0, 25)] {
             let err = |n: usize| {
                 let y = integrate(order, [1.0, 0.0], 10.0, n, |_, y| [y[1], -y[0]]);
-                (y[0] - 10f64.cos()).hypot(y[1] + 10f64.sin())
+                libm::hypot(y[0] - libm::cos(10f64), y[1] + libm::sin(10f64))
             };
             let orders = observed_orders(n0, err);
             println!("{order:?}: observed orders {orders:?}");
@@ -165,7 +165,7 @@ mod tests {
     #[test]
     fn stage_times_follow_the_nodes() {
         for (order, p) in [(Order::Rk4, 4.0), (Order::Dp5, 5.0)] {
-            let err = |n: usize| (integrate(order, [1.0], 2.0, n, |t, y| [-2.0 * t * y[0]])[0] - (-4f64).exp()).abs();
+            let err = |n: usize| (integrate(order, [1.0], 2.0, n, |t, y| [-2.0 * t * y[0]])[0] - libm::exp(-4f64)).abs();
             let orders = observed_orders(80, err);
             println!("{order:?}: observed orders {orders:?}");
             for o in orders {

@@ -45,17 +45,17 @@ impl Jet {
     }
     #[inline]
     pub fn sin(self) -> Self {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = libm::sincos(self.v);
         Jet::new(s, c * self.d, c * self.dd - s * self.d * self.d)
     }
     #[inline]
     pub fn cos(self) -> Self {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = libm::sincos(self.v);
         Jet::new(c, -s * self.d, -s * self.dd - c * self.d * self.d)
     }
     #[inline]
     pub fn exp(self) -> Self {
-        let e = self.v.exp();
+        let e = libm::exp(self.v);
         Jet::new(e, e * self.d, e * (self.dd + self.d * self.d))
     }
     /// `atan2(y, x)` with its first and second derivatives.
@@ -68,7 +68,7 @@ impl Jet {
         let num_d = x.v * y.dd - y.v * x.dd;
         let r2_d = 2.0 * (x.v * x.d + y.v * y.d);
         let dd = (num_d * r2 - num * r2_d) / (r2 * r2);
-        Jet::new(y.v.atan2(x.v), d, dd)
+        Jet::new(libm::atan2(y.v, x.v), d, dd)
     }
 }
 

@@ -86,7 +86,7 @@ impl Geometry {
         let k = LegKinematics::new(self);
         let (cx, cy, r) = (self.crank_x, self.crank_y, self.crank_length);
         let c = (cx * cx + cy * cy).sqrt();
-        let psi = cy.atan2(cx);
+        let psi = libm::atan2(cy, cx);
         let d_far = c + r;
         let d_near = (c - r).abs();
         let describe = |lo: f64, hi: f64| -> String {
@@ -110,7 +110,7 @@ impl Geometry {
         if d_far > k.d_max {
             // cos(theta + psi) < kappa fails
             let kappa = ((c * c + r * r - k.d_max * k.d_max) / (2.0 * r * c)).clamp(-1.0, 1.0);
-            let a = kappa.acos();
+            let a = libm::acos(kappa);
             return Err(format!(
                 "unreachable crank geometry ({params}): the leg cannot reach the pedal with \
                  the knee flexed at least min_knee_flexion (hip-pedal distance up to {d_far:.4} m, \
@@ -121,7 +121,7 @@ impl Geometry {
         }
         if d_near < k.d_min {
             let kappa = ((c * c + r * r - k.d_min * k.d_min) / (2.0 * r * c)).clamp(-1.0, 1.0);
-            let a = kappa.acos(); // fails where cos(theta + psi) > kappa
+            let a = libm::acos(kappa); // fails where cos(theta + psi) > kappa
             return Err(format!(
                 "unreachable crank geometry ({params}): the pedal comes closer to the hip \
                  ({d_near:.4} m) than the folded leg allows ({:.4} m, knee flexion 160 deg): {}",
@@ -192,21 +192,21 @@ impl LegKinematics {
         let ls = seg.shank_length + seg.foot_height;
         let d = g.pedal_forward_offset;
         let l2e = (ls * ls + d * d).sqrt();
-        let delta = d.atan2(ls);
+        let delta = libm::atan2(d, ls);
         // knee flexion = pi - gamma + delta, gamma the hip-knee-pedal angle (see `reachability`)
         let gamma_max = (PI - g.min_knee_flexion + delta).min(PI);
         let gamma_min = (PI - MAX_KNEE_FLEXION + delta).max(1f64.to_radians());
-        let law = |gamma: f64| (l1 * l1 + l2e * l2e - 2.0 * l1 * l2e * gamma.cos()).sqrt();
+        let law = |gamma: f64| (l1 * l1 + l2e * l2e - 2.0 * l1 * l2e * libm::cos(gamma)).sqrt();
         LegKinematics {
             seg,
             l1,
             l2e,
-            cos_delta: delta.cos(),
-            sin_delta: delta.sin(),
+            cos_delta: libm::cos(delta),
+            sin_delta: libm::sin(delta),
             cx: g.crank_x,
             cy: g.crank_y,
             r: g.crank_length,
-            trunk_down: (g.trunk_recline.sin(), -g.trunk_recline.cos()),
+            trunk_down: (libm::sin(g.trunk_recline), -libm::cos(g.trunk_recline)),
             thigh_hip_inertia: seg.thigh_inertia + seg.thigh_mass * seg.thigh_com * seg.thigh_com,
             crank_inertia: g.crank_assembly_inertia,
             d_max: law(gamma_max),
@@ -302,8 +302,8 @@ mod tests {
             let (px, py) = leg.pedal_pos;
             assert!(((kx * kx + ky * ky).sqrt() - k.l1).abs() < 1e-12);
             assert!((((px - kx).powi(2) + (py - ky).powi(2)).sqrt() - k.l2e).abs() < 1e-12);
-            assert!((px - (g.crank_x - g.crank_length * th.cos())).abs() < 1e-12);
-            assert!((py - (g.crank_y + g.crank_length * th.sin())).abs() < 1e-12);
+            assert!((px - (g.crank_x - g.crank_length * libm::cos(th))).abs() < 1e-12);
+            assert!((py - (g.crank_y + g.crank_length * libm::sin(th))).abs() < 1e-12);
             // upper branch: knee above the hip-pedal line
             assert!(px * ky - py * kx > 0.0);
             assert!(leg.knee.v > 0.0 && leg.knee.v < PI);
@@ -371,8 +371,8 @@ mod tests {
         let mut fail = Vec::new();
         for i in 0..3600 {
             let th = (i as f64 / 10.0).to_radians();
-            let px = g.crank_x - g.crank_length * th.cos();
-            let py = g.crank_y + g.crank_length * th.sin();
+            let px = g.crank_x - g.crank_length * libm::cos(th);
+            let py = g.crank_y + g.crank_length * libm::sin(th);
             if (px * px + py * py).sqrt() > k.d_max {
                 fail.push(i as f64 / 10.0);
             }

@@ -52,11 +52,11 @@ impl EdrichCoefficients {
     #[inline]
     pub fn moment(&self, phi: f64, phi_dist: f64, phi_prox: f64, knee_term: bool) -> f64 {
         let e = &self.e;
-        let mut m = (e[0] + e[1] * phi_dist + e[2] * phi + e[3] * phi_prox).exp()
-            - (e[4] + e[5] * phi_dist + e[6] * phi + e[7] * phi_prox).exp()
+        let mut m = libm::exp(e[0] + e[1] * phi_dist + e[2] * phi + e[3] * phi_prox)
+            - libm::exp(e[4] + e[5] * phi_dist + e[6] * phi + e[7] * phi_prox)
             + e[8];
         if knee_term {
-            m += (e[9] + e[10] * phi).exp();
+            m += libm::exp(e[9] + e[10] * phi);
         }
         m
     }
@@ -115,7 +115,7 @@ mod tests {
         assert!(p.elastic(120f64.to_radians(), 70f64.to_radians()).0 < -1.0);
         // hip: eq. 4.14 by hand at 90 deg: exp(1.9-8.1) - exp(0.95+2.16) + 14
         let h = p.elastic(1.0, 90f64.to_radians()).1;
-        let by_hand = (1.9f64 - 8.1).exp() - (0.95f64 + 2.16).exp() + 14.0;
+        let by_hand = libm::exp(1.9f64 - 8.1) - libm::exp(0.95f64 + 2.16) + 14.0;
         assert!((h - by_hand).abs() < 1e-9);
         assert!(h < 0.0);
         assert!(p.elastic(1.0, 40f64.to_radians()).1 > 0.0);

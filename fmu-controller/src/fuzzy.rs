@@ -62,7 +62,7 @@ pub enum Mf {
 #[inline]
 fn gauss(x: f64, c: f64, s: f64) -> f64 {
     let z = (x - c) / s;
-    (-0.5 * z * z).exp()
+    libm::exp(-0.5 * z * z)
 }
 
 impl Mf {
@@ -491,7 +491,7 @@ mod tests {
     fn membership_shapes() {
         let g = Mf::Gaussian { centre: 1.0, sigma: 0.5 };
         assert_abs_diff_eq!(g.eval(1.0), 1.0);
-        assert_abs_diff_eq!(g.eval(1.5), (-0.5f64).exp(), epsilon = 1e-15);
+        assert_abs_diff_eq!(g.eval(1.5), libm::exp(-0.5f64), epsilon = 1e-15);
         let t = Mf::Trapezoid { a: 0.0, b: 1.0, c: 2.0, d: 4.0 };
         assert_eq!(t.eval(-1.0), 0.0);
         assert_abs_diff_eq!(t.eval(0.25), 0.25);
@@ -510,8 +510,8 @@ mod tests {
         assert_eq!(p.eval(9.0), 0.0);
         let m = Mf::ModifiedGaussian { left_sigma: 1.0, left_centre: 0.0, right_sigma: 2.0, right_centre: 1.0 };
         assert_eq!(m.eval(0.5), 1.0);
-        assert_abs_diff_eq!(m.eval(-1.0), (-0.5f64).exp(), epsilon = 1e-15);
-        assert_abs_diff_eq!(m.eval(3.0), (-0.5f64).exp(), epsilon = 1e-15);
+        assert_abs_diff_eq!(m.eval(-1.0), libm::exp(-0.5f64), epsilon = 1e-15);
+        assert_abs_diff_eq!(m.eval(3.0), libm::exp(-0.5f64), epsilon = 1e-15);
         let vs = Mf::ModifiedGaussian { left_sigma: 1.0, left_centre: f64::NEG_INFINITY, right_sigma: 1.0, right_centre: 0.0 };
         assert_eq!(vs.eval(-100.0), 1.0);
         assert_eq!(vs.centre(), 0.0);

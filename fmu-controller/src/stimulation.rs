@@ -236,7 +236,7 @@ mod tests {
     fn pid_p_only_first_order_step_matches_closed_form() {
         let (tau, gain, ts, r): (f64, f64, f64, f64) = (0.45, 0.04, 0.005, 10.0);
         let g = PidGains { kp: 30.0, ki: 0.0, kd: 0.0 };
-        let a = (-ts / tau).exp();
+        let a = libm::exp(-ts / tau);
         let lambda = a - (1.0 - a) * gain * g.kp;
         let y_inf = gain * g.kp * r / (1.0 + gain * g.kp);
         let (mut y, mut pid) = (0.0, Pid::default());
@@ -255,12 +255,12 @@ mod tests {
         let (tau, gain, ts, r): (f64, f64, f64, f64) = (0.45, 0.04, 0.001, 10.0);
         let kp = 100.0;
         let g = PidGains { kp, ki: kp / tau, kd: 0.0 };
-        let a = (-ts / tau).exp();
+        let a = libm::exp(-ts / tau);
         let (mut y, mut pid) = (0.0, Pid::default());
         let mut worst: f64 = 0.0;
         for k in 0..3000 {
             let t = k as f64 * ts;
-            let expect = r * (1.0 - (-gain * kp * t / tau).exp());
+            let expect = r * (1.0 - libm::exp(-gain * kp * t / tau));
             worst = worst.max((y - expect).abs() / r);
             let (u, _) = pid.update(&g, r - y, 0.0, ts, -1e9, 1e9);
             y = a * y + (1.0 - a) * gain * u;

@@ -129,7 +129,7 @@ impl Recruitment {
     pub fn bracket(&self, d: f64) -> f64 {
         let x1 = d - self.d_thr;
         let x2 = d - self.d_sat;
-        x1 * (self.k_thr * x1).atan() - x2 * (self.k_sat * x2).atan()
+        x1 * libm::atan(self.k_thr * x1) - x2 * libm::atan(self.k_sat * x2)
     }
 
     /// Recruitment level `a_r(d)` of eq. 4.1 for a pulse width `d` (us, clamped to >= 0).
@@ -172,7 +172,7 @@ pub fn fitness_closed_form(fit0: f64, a_cal: f64, lambda: f64, p: &ActivationPar
     let al = a_cal * lambda;
     let k = al / p.t_fat + (1.0 - al) / p.t_rec;
     let fit_inf = (p.fit_min * al / p.t_fat + (1.0 - al) / p.t_rec) / k;
-    fit_inf + (fit0 - fit_inf) * (-k * t).exp()
+    fit_inf + (fit0 - fit_inf) * libm::exp(-k * t)
 }
 
 /// State of the calcium dynamics of eq. 4.3: two first-order lags in series, each with time
@@ -206,7 +206,7 @@ pub fn calcium_step_response(u: f64, tau: f64, t: f64) -> f64 {
     if t <= 0.0 {
         return 0.0;
     }
-    u * (1.0 - (1.0 + t / tau) * (-t / tau).exp())
+    u * (1.0 - (1.0 + t / tau) * libm::exp(-t / tau))
 }
 
 #[cfg(test)]
@@ -266,9 +266,9 @@ mod tests {
         let c = Calcium { x1: 0.3, x2: 0.1 };
         let tau: f64 = 0.03;
         let s: f64 = 0.0037;
-        let full = c.propagated(0.7, (-s / tau).exp(), s / tau);
-        let h = c.propagated(0.7, (-s / 2.0 / tau).exp(), s / 2.0 / tau);
-        let two = h.propagated(0.7, (-s / 2.0 / tau).exp(), s / 2.0 / tau);
+        let full = c.propagated(0.7, libm::exp(-s / tau), s / tau);
+        let h = c.propagated(0.7, libm::exp(-s / 2.0 / tau), s / 2.0 / tau);
+        let two = h.propagated(0.7, libm::exp(-s / 2.0 / tau), s / 2.0 / tau);
         assert!((full.x1 - two.x1).abs() < 1e-15 && (full.x2 - two.x2).abs() < 1e-15);
     }
 }

@@ -39,7 +39,7 @@ impl MuscleParams {
 #[inline]
 pub fn force_length(length: f64, l_opt: f64, epsilon: f64) -> f64 {
     let x = (length / l_opt - 1.0) / epsilon;
-    (-x * x).exp()
+    libm::exp(-x * x)
 }
 
 /// Force-velocity relation, eq. 4.9: `f_fv = 0.54 atan(5.69 v/|v_m| + 0.51) + 0.745`, with
@@ -50,7 +50,7 @@ pub fn force_length(length: f64, l_opt: f64, epsilon: f64) -> f64 {
 #[inline]
 pub fn force_velocity(velocity: f64, v_max: f64) -> f64 {
     let vn = velocity / v_max.abs();
-    (0.54 * (5.69 * vn + 0.51).atan() + 0.745).max(0.0)
+    (0.54 * libm::atan(5.69 * vn + 0.51) + 0.745).max(0.0)
 }
 
 #[cfg(test)]
@@ -62,12 +62,12 @@ mod tests {
         // = 1 at zero velocity, 0 at maximum shortening velocity (to the printed fit's 4
         // digits), exactly the printed formula in between.
         assert!((force_velocity(0.0, 0.51) - 1.0).abs() < 5e-4);
-        assert!((force_velocity(0.0, 0.51) - (0.54 * 0.51f64.atan() + 0.745)).abs() < 1e-15);
+        assert!((force_velocity(0.0, 0.51) - (0.54 * libm::atan(0.51f64) + 0.745)).abs() < 1e-15);
         assert!(force_velocity(-0.51, 0.51).abs() < 5e-4);
         assert_eq!(force_velocity(-2.0, 0.51), 0.0);
         for i in -100..=300 {
             let v = i as f64 * 0.01;
-            let expect = (0.54 * (5.69 * v / 0.48 + 0.51).atan() + 0.745).max(0.0);
+            let expect = (0.54 * libm::atan(5.69 * v / 0.48 + 0.51) + 0.745).max(0.0);
             assert!((force_velocity(v, 0.48) - expect).abs() < 1e-15);
         }
         // lengthening saturates at 0.745 + 0.54 pi / 2
@@ -85,7 +85,7 @@ mod tests {
     fn force_length_closed_form() {
         assert_eq!(force_length(0.086, 0.086, 0.4), 1.0);
         let l: f64 = 0.086 * 1.2;
-        assert!((force_length(l, 0.086, 0.4) - (-(0.2f64 / 0.4).powi(2)).exp()).abs() < 1e-14);
-        assert!((force_length(0.086 * 0.8, 0.086, 0.45) - (-(0.2f64 / 0.45).powi(2)).exp()).abs() < 1e-14);
+        assert!((force_length(l, 0.086, 0.4) - libm::exp(-(0.2f64 / 0.4).powi(2))).abs() < 1e-14);
+        assert!((force_length(0.086 * 0.8, 0.086, 0.45) - libm::exp(-(0.2f64 / 0.45).powi(2))).abs() < 1e-14);
     }
 }

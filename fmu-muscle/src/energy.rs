@@ -91,6 +91,16 @@ pub struct EnergyCoefficients {
     mass: f64,
 }
 
+/// `a^0.6` for an activation `a` in [0, 1] (eqs. 4.17, 4.28), as `exp(0.6 ln a)`: `libm`'s
+/// `pow` (fdlibm's, exact to the last bit) costs about 85 ns here, four times the C library's,
+/// and the muscle calls it in every internal step; `exp` and `log` together cost half that.
+/// The result is within 1e-13 relative of `pow` over the whole range (test below); `a = 0`
+/// gives `exp(-inf) = 0` and `a = 1` gives 1 exactly.
+#[inline]
+pub fn pow_0_6(a: f64) -> f64 {
+    libm::exp(0.6 * libm::log(a))
+}
+
 impl EnergyCoefficients {
     pub fn new(p: &EnergyParams) -> Self {
         EnergyCoefficients {
@@ -121,7 +131,7 @@ impl EnergyCoefficients {
             (1.0, 1.0)
         };
         // Activation and maintenance, eqs. 4.17, 4.28.
-        let am = self.h_am * am_len * a.powf(0.6) * s;
+        let am = self.h_am * am_len * pow_0_6(a) * s;
         // Shortening (eq. 4.22, A_S = A^2, eq. 4.29) or lengthening (eq. 4.23, scaled by A).
         let sl = if v_rel <= 0.0 {
             let st = (-self.alpha_st * v_rel).min(100.0); // alpha_S(ST) V cannot exceed 100 W/kg
@@ -156,6 +166,22 @@ pub fn metabolic_power(p: &EnergyParams, s: f64, w: &MuscleWork) -> f64 {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn pow_0_6_is_pow_within_1e_13() {
+        assert_eq!(pow_0_6(0.0), 0.0);
+        assert_eq!(pow_0_6(1.0), 1.0);
+        for k in 0..=100_000 {
+            let a = k as f64 / 100_000.0;
+            let (got, want) = (pow_0_6(a), libm::pow(a, 0.6));
+            assert!((got - want).abs() <= 1e-13 * want, "{a}: {got} vs {want}");
+        }
+        for e in 1..=300 {
+            let a = 10f64.powi(-e);
+            let (got, want) = (pow_0_6(a), libm::pow(a, 0.6));
+            assert!((got - want).abs() <= 1e-13 * want, "{a}: {got} vs {want}");
+        }
+    }
     use super::*;
 
     #[test]
@@ -197,14 +223,14 @@ mod tests {
         let p = EnergyParams::vasti();
         // at or below optimal length: h_AM A^0.6 S
         let w = MuscleWork { activation: 0.25, length: 0.08, velocity: 0.0, force: 500.0 };
-        assert!((energy_rate(&p, 1.5, &w) - 89.0 * 0.25f64.powf(0.6) * 1.5).abs() < 1e-12);
+        assert!((energy_rate(&p, 1.5, &w) - 89.0 * libm::pow(0.25f64, 0.6) * 1.5).abs() < 1e-12);
         // beyond: (0.4 + 0.6 F_ISO) h_AM A^0.6 S
         let l = 0.087 * 1.3;
         let w = MuscleWork { activation: 0.25, length: l, velocity: 0.0, force: 500.0 };
         let c = -1.0 / (0.627f64 * 0.627);
         let lr = l / 0.087;
         let f_iso = c * lr * lr - 2.0 * c * lr + c + 1.0;
-        assert!((energy_rate(&p, 1.5, &w) - (0.4 + 0.6 * f_iso) * 89.0 * 0.25f64.powf(0.6) * 1.5).abs() < 1e-12);
+        assert!((energy_rate(&p, 1.5, &w) - (0.4 + 0.6 * f_iso) * 89.0 * libm::pow(0.25f64, 0.6) * 1.5).abs() < 1e-12);
     }
 
     #[test]
@@ -213,7 +239,7 @@ mod tests {
         let v = -0.1; // m/s
         let w = MuscleWork { activation: 0.5, length: 0.08, velocity: v, force: 100.0 };
         let vr = v / 0.084;
-        let expect = 108.2 * 0.5f64.powf(0.6) * 1.5
+        let expect = 108.2 * libm::pow(0.5f64, 0.6) * 1.5
             + ((-p.alpha_s_st() * vr) * 0.35 + (-p.alpha_s_ft() * vr) * 0.65) * 0.25 * 1.5
             + 100.0 * 0.1 / 0.0995;
         assert!((energy_rate(&p, 1.5, &w) - expect).abs() < 1e-9);

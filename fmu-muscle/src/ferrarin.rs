@@ -41,7 +41,7 @@ impl Ferrarin {
     #[inline]
     pub fn advance(&mut self, d: f64, h: f64) {
         let target = self.params.gain * d;
-        self.torque = target + (self.torque - target) * (-h / self.params.time_constant).exp();
+        self.torque = target + (self.torque - target) * libm::exp(-h / self.params.time_constant);
     }
 }
 
@@ -75,7 +75,7 @@ mod tests {
             let h = 0.001 + 0.004 * ((i % 7) as f64 / 7.0);
             m.advance(220.0, h);
             t += h;
-            let expect = 0.04 * 220.0 * (1.0 - (-t / 0.45f64).exp());
+            let expect = 0.04 * 220.0 * (1.0 - libm::exp(-t / 0.45f64));
             assert!((m.torque - expect).abs() < 1e-12, "t {t}: {} vs {expect}", m.torque);
         }
         assert!((m.torque - 8.8).abs() < 1e-3);

@@ -36,7 +36,7 @@ impl KneeMomentArm {
 
     #[inline]
     pub fn value(&self, phi: f64) -> f64 {
-        -self.a * (-self.b * phi * phi).exp() * phi.sin() - self.c0
+        -self.a * libm::exp(-self.b * phi * phi) * libm::sin(phi) - self.c0
     }
 
     /// `integral_0^phi ma_K(p) dp`.
@@ -74,7 +74,7 @@ pub fn gauss_sine_integral(b: f64, x: f64) -> f64 {
         let mid = (k as f64 + 0.5) * w;
         for i in 0..5 {
             let p = mid + half * NODES[i];
-            sum += WEIGHTS[i] * (-b * p * p).exp() * p.sin();
+            sum += WEIGHTS[i] * libm::exp(-b * p * p) * libm::sin(p);
         }
     }
     sum * half
@@ -88,7 +88,7 @@ pub fn gauss_sine_increment(b: f64, x0: f64, x1: f64) -> f64 {
     let mut sum = 0.0;
     for i in 0..5 {
         let p = mid + half * NODES[i];
-        sum += WEIGHTS[i] * (-b * p * p).exp() * p.sin();
+        sum += WEIGHTS[i] * libm::exp(-b * p * p) * libm::sin(p);
     }
     sum * half
 }
@@ -278,7 +278,7 @@ mod tests {
         }
         for &x in &[0.0, 0.3, 1.0] {
             let q = gauss_sine_integral(2.0, x);
-            let s = simpson(|p| (-2.0 * p * p).exp() * p.sin(), 0.0, x, 20000);
+            let s = simpson(|p| libm::exp(-2.0 * p * p) * libm::sin(p), 0.0, x, 20000);
             assert!((q - s).abs() < 2e-11, "x {x}: {q} vs {s}");
         }
     }
@@ -314,10 +314,10 @@ mod tests {
         for hip in [HipMomentArm::Constant(0.045), HipMomentArm::PrintedPolynomial] {
             // trajectory: knee 0.2..1.8 rad, hip 0.8..1.9 rad, with varying speeds
             let traj = |t: f64| Joints {
-                knee_angle: 1.0 + 0.8 * (2.0 * t).sin(),
-                knee_speed: 1.6 * (2.0 * t).cos(),
-                hip_angle: 1.35 + 0.55 * (1.3 * t + 0.4).sin(),
-                hip_speed: 0.55 * 1.3 * (1.3 * t + 0.4).cos(),
+                knee_angle: 1.0 + 0.8 * libm::sin(2.0 * t),
+                knee_speed: 1.6 * libm::cos(2.0 * t),
+                hip_angle: 1.35 + 0.55 * libm::sin(1.3 * t + 0.4),
+                hip_speed: 0.55 * 1.3 * libm::cos(1.3 * t + 0.4),
             };
             for i in 0..50 {
                 let t = i as f64 * 0.13;

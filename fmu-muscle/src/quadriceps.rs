@@ -82,7 +82,7 @@ struct LagCache {
 
 impl LagCache {
     fn new(dt: f64, tau: f64) -> Self {
-        LagCache { e_half: (-0.5 * dt / tau).exp(), r_half: 0.5 * dt / tau, e_full: (-dt / tau).exp(), r_full: dt / tau }
+        LagCache { e_half: libm::exp(-0.5 * dt / tau), r_half: 0.5 * dt / tau, e_full: libm::exp(-dt / tau), r_full: dt / tau }
     }
 }
 
@@ -522,7 +522,7 @@ mod tests {
         }
         let (prf, pvs) = q.metabolic_powers();
         let e = &q.params.vs_energy;
-        let expect_vs = e.mass * (e.h_am() * u.powf(0.6) * 1.5).max(1.0);
+        let expect_vs = e.mass * (e.h_am() * libm::pow(u, 0.6) * 1.5).max(1.0);
         assert!((pvs - expect_vs).abs() < 1e-9 * expect_vs, "{pvs} vs {expect_vs}");
         for _ in 0..400 {
             q.advance(300.0, 0.005);

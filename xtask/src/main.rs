@@ -16,6 +16,7 @@
 //!   (default: the chapter 4.5.2 flywheel cadence control).
 
 mod package;
+mod platforms;
 mod reference;
 mod testsuite;
 mod wheel;
@@ -41,6 +42,11 @@ enum Command {
         /// Also package the test FMUs (feature_probe) into target/fmu-test.
         #[arg(long)]
         tests: bool,
+        /// Build the linux64 binaries only (the fast path for development; also
+        /// FESCYCLE_NATIVE_ONLY=1). Without it every FMU also carries win64 and aarch64-linux
+        /// binaries, cross-built with the toolchains this installs when missing.
+        #[arg(long)]
+        native_only: bool,
     },
     /// Print a modelDescription.xml drafted from a model's Rust variable table (the committed
     /// files are exactly this draft; `--write` replaces modelDescriptions/<model>.xml with it).
@@ -76,6 +82,20 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         rest: Vec<String>,
     },
+    /// The platform tests alone: package every platform, replay each FMU's reference inputs
+    /// natively, under Wine and under QEMU (what `cargo xtask test` runs among its steps);
+    /// with `--windows-master` also build fescycle.exe and run every shipped scenario with it
+    /// under Wine, each results.csv checked against orchestrator/scenarios/results.sha256
+    /// (`.ci/run` runs this after `cargo xtask test`).
+    TestPlatforms {
+        /// Also build fescycle.exe and run every shipped scenario under Wine.
+        #[arg(long)]
+        windows_master: bool,
+        /// Write the findings between the README's `<!-- results:platforms -->` markers of
+        /// this file (through `fescycle results --section`).
+        #[arg(long, value_name = "README")]
+        write: Option<PathBuf>,
+    },
     /// Build the Python package `fescycle` as a wheel in target/wheels/ (maturin from the
     /// test venv, which is created if needed) and print its path; `--install` also installs
     /// it into that venv.
@@ -84,11 +104,16 @@ enum Command {
         install: bool,
     },
     /// Run every test: package the FMUs, set up the Python venv (FMPy) and libclang for the
-    /// `fmi` crate, then `cargo test --workspace` and the FMPy tests.
+    /// `fmi` crate, then `cargo test --workspace`, the FMPy tests and the platform tests
+    /// (every FMU's win64 binaries under Wine, its aarch64 ones under QEMU).
     Test {
         /// Skip the Python (FMPy) tests.
         #[arg(long)]
         no_python: bool,
+        /// Build and test the linux64 binaries only (FESCYCLE_NATIVE_ONLY=1 too): no cross
+        /// builds, no Wine or QEMU.
+        #[arg(long)]
+        native_only: bool,
     },
 }
 
@@ -113,10 +138,13 @@ pub const TEST_FMUS: &[&str] = &["feature_probe"];
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Package { out, tests } => if tests {
-            package::package_with_tests(&root().join(out), &target_dir().join("fmu-test"))
-        } else {
-            package::package(&root().join(out))
+        Command::Package { out, tests, native_only } => {
+            let platforms = package::Platforms::choose(native_only);
+            if tests {
+                package::package_with_tests(&root().join(out), &target_dir().join("fmu-test"), platforms)
+            } else {
+                package::package(&root().join(out), platforms)
+            }
         }
         .map(|files| {
             for f in files {
@@ -136,7 +164,7 @@ fn main() -> ExitCode {
         Command::RefResults => reference::write_all(),
         Command::Digests => digests(),
         Command::Results { rest } => results(&rest),
-        Command::Test { no_python } => testsuite::run(!no_python),
+        Command::Test { no_python, native_only } => testsuite::run(!no_python, package::Platforms::choose(native_only)),
         Command::Wheel { install } => testsuite::venv().and_then(|py| {
             let whl = wheel::build(&py, true)?;
             if install {
@@ -146,6 +174,7 @@ fn main() -> ExitCode {
             Ok(())
         }),
         Command::Run { scenario, rest } => run_scenario(&scenario, &rest),
+        Command::TestPlatforms { windows_master, write } => test_platforms(windows_master, write.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -165,7 +194,7 @@ pub fn fescycle_exe() -> PathBuf {
 /// packaged FMUs from the workspace root.
 fn package_and_run_fescycle(args: &[&str], rest: &[String]) -> Result<(), String> {
     let fmu_dir = target_dir().join("fmu");
-    package::package(&fmu_dir)?;
+    package::package(&fmu_dir, package::Platforms::choose(false))?;
     let status = std::process::Command::new(fescycle_exe())
         .current_dir(root())
         .args(args)
@@ -178,6 +207,44 @@ fn package_and_run_fescycle(args: &[&str], rest: &[String]) -> Result<(), String
     } else {
         Err(format!("fescycle {} failed", args.join(" ")))
     }
+}
+
+/// `cargo xtask test-platforms`.
+fn test_platforms(windows_master: bool, write: Option<&std::path::Path>) -> Result<(), String> {
+    let (fmu_dir, test_fmu_dir) = (target_dir().join("fmu"), target_dir().join("fmu-test"));
+    package::package_with_tests(&fmu_dir, &test_fmu_dir, package::Platforms::All)?;
+    let mut outcomes = Vec::new();
+    eprintln!("==> replay every FMU natively (linux64), under Wine (win64) and QEMU (aarch64-linux)");
+    outcomes.push(("replays", platforms::replay_tests(&fmu_dir, &test_fmu_dir)?));
+    eprint!("{}", outcomes[0].1.report);
+    if windows_master {
+        eprintln!("==> fescycle.exe under Wine: every shipped scenario against results.sha256");
+        outcomes.push(("fescycle.exe under Wine", platforms::windows_master_tests(&fmu_dir)?));
+        eprint!("{}", outcomes[1].1.report);
+    }
+    let failed: Vec<&str> = outcomes.iter().filter(|o| !o.1.passed).map(|o| o.0).collect();
+    if !failed.is_empty() {
+        return Err(format!("platform tests failed: {}", failed.join(", ")));
+    }
+    eprintln!("==> platform tests passed");
+    if let Some(readme) = write {
+        let text = outcomes.iter().map(|o| o.1.markdown.as_str()).collect::<Vec<_>>().join("\n");
+        let file = target_dir().join("platform-test").join("readme-section.md");
+        std::fs::write(&file, text).map_err(|e| format!("cannot write {}: {e}", file.display()))?;
+        let section = format!("platforms={}", file.display());
+        let ok = std::process::Command::new(fescycle_exe())
+            .current_dir(root())
+            .args(["results", "--write"])
+            .arg(readme)
+            .args(["--section", &section])
+            .status()
+            .map_err(|e| format!("cannot run {}: {e}", fescycle_exe().display()))?
+            .success();
+        if !ok {
+            return Err(format!("fescycle results --write {} --section {section} failed", readme.display()));
+        }
+    }
+    Ok(())
 }
 
 /// `cargo xtask run`: `fescycle run SCENARIO`.
@@ -194,7 +261,7 @@ fn results(rest: &[String]) -> Result<(), String> {
 fn digests() -> Result<(), String> {
     use sha2::{Digest, Sha256};
     let fmu_dir = target_dir().join("fmu");
-    package::package(&fmu_dir)?;
+    package::package(&fmu_dir, package::Platforms::choose(false))?;
     let scenarios = root().join("orchestrator").join("scenarios");
     let mut names: Vec<String> = std::fs::read_dir(&scenarios)
         .map_err(|e| format!("cannot read {}: {e}", scenarios.display()))?

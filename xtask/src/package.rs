@@ -2,12 +2,16 @@
 //! model.
 //!
 //! Each archive holds `modelDescription.xml` (copied from `modelDescriptions/`, the source of
-//! truth), `binaries/linux64/<modelIdentifier>.so` (no `lib` prefix, as FMI requires) and
+//! truth), the shared library for each platform (no `lib` prefix, as FMI requires):
+//! `binaries/linux64/<modelIdentifier>.so`, `binaries/win64/<modelIdentifier>.dll` and
+//! `binaries/aarch64-linux/<modelIdentifier>.so` (module `platforms`; `--native-only`: linux64
+//! alone), and
 //! `documentation/index.html` (generated from the modelDescription: every variable with its
 //! causality, variability, start value, unit and description), plus the reference result
 //! `documentation/<model>_in.csv` and `<model>_ref.csv` when they exist. Timestamps are fixed so the archive is
 //! reproducible.
 
+use crate::platforms::{self, CROSS};
 use crate::{root, target_dir, FMUS, TEST_FMUS};
 use fmi2_export::md;
 use std::fs::{self, File};
@@ -16,19 +20,45 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use zip::write::SimpleFileOptions;
 
+/// Which platforms to build.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Platforms {
+    /// linux64, win64 and aarch64-linux.
+    All,
+    /// linux64 only (`--native-only`).
+    Native,
+}
+
+impl Platforms {
+    /// `Native` if asked for (`--native-only`) or [`platforms::NATIVE_ONLY_ENV`] is set.
+    pub fn choose(native_only: bool) -> Platforms {
+        if native_only || platforms::native_only_from_env() {
+            Platforms::Native
+        } else {
+            Platforms::All
+        }
+    }
+}
+
 /// Build (release) the FMUs' libraries and the `fescycle` binary in one cargo invocation,
-/// so their shared dependencies compile once, then package all FMUs into `out`; returns the
-/// written files.
-pub fn package(out: &Path) -> Result<Vec<PathBuf>, String> {
-    package_sets(&[(FMUS, out)])
+/// so their shared dependencies compile once, and the libraries for the other platforms in
+/// a second one, then package all FMUs into `out`; returns the written files.
+pub fn package(out: &Path, platforms: Platforms) -> Result<Vec<PathBuf>, String> {
+    package_sets(&[(FMUS, out)], platforms, &[])
 }
 
-/// [`package`], and the test FMUs ([`TEST_FMUS`]) into `test_out`, from one cargo build.
-pub fn package_with_tests(out: &Path, test_out: &Path) -> Result<Vec<PathBuf>, String> {
-    package_sets(&[(FMUS, out), (TEST_FMUS, test_out)])
+/// [`package`], and the test FMUs ([`TEST_FMUS`], linux64 only) into `test_out`, from one
+/// cargo build; for every platform also the programs its tests run there
+/// ([`CROSS_TEST_PROGRAMS`]).
+pub fn package_with_tests(out: &Path, test_out: &Path, platforms: Platforms) -> Result<Vec<PathBuf>, String> {
+    package_sets(&[(FMUS, out), (TEST_FMUS, test_out)], platforms, CROSS_TEST_PROGRAMS)
 }
 
-fn package_sets(sets: &[(&[&str], &Path)]) -> Result<Vec<PathBuf>, String> {
+/// The programs the platform tests run under Wine and QEMU: the replay program and the
+/// worker that probes an FMU's library before the replay program loads it.
+pub const CROSS_TEST_PROGRAMS: &[&str] = &["fmu-replay", "fescycle-fmu-worker"];
+
+fn package_sets(sets: &[(&[&str], &Path)], platforms: Platforms, cross_programs: &[&str]) -> Result<Vec<PathBuf>, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root()).args(["build", "--release", "--quiet"]);
@@ -42,9 +72,15 @@ fn package_sets(sets: &[(&[&str], &Path)]) -> Result<Vec<PathBuf>, String> {
     // The worker that probes FMU libraries before the master loads them (and runs isolated
     // instances): found next to `fescycle` and the test binaries, shipped in the wheel.
     cmd.args(["-p", "fescycle-fmu-worker"]);
+    // The program that replays an FMU's reference inputs (the platform tests; tests/fmu-replay).
+    cmd.args(["-p", "fmu-replay"]);
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
         return Err("cargo build --release of the FMU libraries, fescycle and the Python module failed".into());
+    }
+    if platforms == Platforms::All {
+        platforms::ensure_build_tools()?;
+        platforms::build(&[FMUS, cross_programs].concat())?;
     }
     let mut written = Vec::new();
     for (fmus, out) in sets {
@@ -53,12 +89,17 @@ fn package_sets(sets: &[(&[&str], &Path)]) -> Result<Vec<PathBuf>, String> {
             let xml_path = model_description_path(id);
             let xml = fs::read_to_string(&xml_path).map_err(|e| format!("cannot read {}: {e}", xml_path.display()))?;
             let parsed = md::parse(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-            let so = target_dir().join("release").join(format!("lib{id}.so"));
-            let lib = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+            let read = |p: PathBuf| fs::read(&p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+            let mut libs = vec![(format!("binaries/linux64/{id}.so"), read(target_dir().join("release").join(format!("lib{id}.so")))?)];
+            if platforms == Platforms::All && FMUS.contains(id) {
+                for c in CROSS {
+                    libs.push((c.fmu_library(id), read(c.built_library(id))?));
+                }
+            }
             let reference = root().join("modelDescriptions").join(format!("{id}_ref.csv"));
             let inputs = root().join("modelDescriptions").join(format!("{id}_in.csv"));
             let fmu = out.join(format!("{id}.fmu"));
-            write_fmu(&fmu, id, &xml, &lib, &documentation(&parsed), fs::read(&reference).ok(), fs::read(&inputs).ok())?;
+            write_fmu(&fmu, id, &xml, &libs, &documentation(&parsed), fs::read(&reference).ok(), fs::read(&inputs).ok())?;
             written.push(fmu);
         }
     }
@@ -113,7 +154,7 @@ fn write_fmu(
     path: &Path,
     id: &str,
     xml: &str,
-    lib: &[u8],
+    libs: &[(String, Vec<u8>)],
     doc: &str,
     reference: Option<Vec<u8>>,
     inputs: Option<Vec<u8>>,
@@ -124,11 +165,9 @@ fn write_fmu(
     let opts = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
-    let mut entries: Vec<(String, &[u8])> = vec![
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{id}.so"), lib),
-        ("documentation/index.html".into(), doc.as_bytes()),
-    ];
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    entries.extend(libs.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
+    entries.push(("documentation/index.html".into(), doc.as_bytes()));
     if let Some(r) = &reference {
         entries.push((format!("documentation/{id}_ref.csv"), r));
     }
@@ -136,7 +175,7 @@ fn write_fmu(
         entries.push((format!("documentation/{id}_in.csv"), i));
     }
     for (name, bytes) in entries {
-        let o = if name.ends_with(".so") { opts.unix_permissions(0o755) } else { opts };
+        let o = if name.starts_with("binaries/") { opts.unix_permissions(0o755) } else { opts };
         zip.start_file(name, o).map_err(|e| err(&e))?;
         zip.write_all(bytes).map_err(|e| err(&e))?;
     }

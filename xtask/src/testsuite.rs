@@ -22,11 +22,18 @@
 //!    line's, the Dask driver and the pymoo problem on a 2-worker LocalCluster, the Gymnasium
 //!    environments, the typed stubs, every Python block of the READMEs).
 //!
-//! With `--no-python` steps 4, 6 and 7 are left out and step 5 runs on its own.
+//! 8. the platform tests (module `platforms`), beside step 3: every FMU carries linux64, win64
+//!    and aarch64-linux binaries, and replayed over its reference inputs by `fmu-replay`
+//!    natively, under Wine and under QEMU, gives every output equal to its `_ref.csv` bit for
+//!    bit (Wine and QEMU are installed first when missing).
+//!
+//! With `--no-python` steps 4, 6 and 7 are left out and step 5 runs on its own; with
+//! `--native-only` the FMUs carry linux64 binaries only and step 8 is left out (said so).
 //!
 //! Every step runs even when an earlier one fails; the exit code is non-zero if any failed.
 
-use crate::{package, root, target_dir};
+use crate::package::{self, Platforms};
+use crate::{platforms, root, target_dir};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -99,14 +106,20 @@ fn libclang_env(python: &Path) -> Vec<(String, String)> {
     env
 }
 
-pub fn run(python_tests: bool) -> Result<(), String> {
+pub fn run(python_tests: bool, platforms: Platforms) -> Result<(), String> {
     let fmu_dir = target_dir().join("fmu");
     let test_fmu_dir = target_dir().join("fmu-test");
     eprintln!("==> package the FMUs into {} and the test FMUs into {}", fmu_dir.display(), test_fmu_dir.display());
-    package::package_with_tests(&fmu_dir, &test_fmu_dir)?;
+    package::package_with_tests(&fmu_dir, &test_fmu_dir, platforms)?;
     // The venv (pip downloads) is made while the Rust tests compile; only the conformance
     // crate (libclang) and the FMPy tests need it.
     let venv = std::thread::spawn(venv);
+    // The platform tests too (apt-get, Wine's first start, a few seconds of replays); their
+    // report is printed after the Rust tests.
+    let platform_tests = (platforms == Platforms::All).then(|| {
+        let (fmu_dir, test_fmu_dir) = (fmu_dir.clone(), test_fmu_dir.clone());
+        std::thread::spawn(move || platforms::replay_tests(&fmu_dir, &test_fmu_dir))
+    });
     let mut failures = Vec::new();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     // --release: the profile `package` built with. The conformance crate runs in a cargo
@@ -119,6 +132,24 @@ pub fn run(python_tests: bool) -> Result<(), String> {
         .env("FES_FMU_DIR", &fmu_dir).env("FES_TEST_FMU_DIR", &test_fmu_dir);
     if !step("cargo test --release --workspace --exclude conformance", &mut test) {
         failures.push("cargo test");
+    }
+    const PLATFORMS: &str = "platform tests: every FMU replayed natively (linux64), under Wine (win64) and QEMU (aarch64-linux)";
+    eprintln!("==> {PLATFORMS}");
+    match platform_tests.map(|t| t.join()) {
+        None => eprintln!("    skipped: --native-only ({}=1) builds the linux64 binaries alone", platforms::NATIVE_ONLY_ENV),
+        Some(Ok(Ok(outcome))) if outcome.passed => eprint!("{}", outcome.report),
+        Some(Ok(result)) => {
+            match result {
+                Ok(outcome) => eprint!("{}", outcome.report),
+                Err(e) => eprintln!("    {e}"),
+            }
+            eprintln!("==> {PLATFORMS}: FAILED");
+            failures.push("platforms");
+        }
+        Some(Err(_)) => {
+            eprintln!("==> {PLATFORMS}: its thread panicked");
+            failures.push("platforms");
+        }
     }
     let python = venv.join().map_err(|_| "the venv set-up panicked".to_string())??;
     let mut conformance = Command::new(&cargo);

@@ -11,7 +11,7 @@ use std::process::Command;
 /// `python/fescycle/data` (`cargo xtask test` has packaged them already).
 pub fn build(python: &Path, package_first: bool) -> Result<PathBuf, String> {
     if package_first {
-        package::package(&target_dir().join("fmu"))?;
+        package::package(&target_dir().join("fmu"), package::Platforms::choose(false))?;
     }
     let out = target_dir().join("wheels");
     // a stale wheel of another version must not be the one installed

@@ -15,7 +15,7 @@ impl Clutch {
     /// current command.
     pub fn engagement_after(&self, p: &ClutchParams, e0: f64, s: f64) -> f64 {
         let cmd = if self.command { 1.0 } else { 0.0 };
-        cmd + (e0 - cmd) * (-s / p.coil_time_constant(self.command)).exp()
+        cmd + (e0 - cmd) * libm::exp(-s / p.coil_time_constant(self.command))
     }
 
     /// Capacity of the clutch at time `s` into an interval starting with engagement `e0`
@@ -42,7 +42,7 @@ impl Clutch {
         }
         let thr = if self.armature { p.clutch_drop_out_current } else { p.clutch_pull_in_current };
         let past = if self.armature { e0 <= thr } else { e0 >= thr };
-        Some(if past { 0.0 } else { p.coil_time_constant(self.command) * ((e0 - u) / (thr - u)).ln() })
+        Some(if past { 0.0 } else { p.coil_time_constant(self.command) * libm::log((e0 - u) / (thr - u)) })
     }
 }
 
@@ -68,13 +68,13 @@ mod tests {
         let (on, off) = (clutch(true, false), clutch(false, true));
         for p in [&em, &fr] {
             let e = on.engagement_after(p, 0.0, 0.02);
-            assert!((e - (1.0 - (-1f64).exp())).abs() < 1e-15, "{e}");
+            assert!((e - (1.0 - libm::exp(-1f64))).abs() < 1e-15, "{e}");
             assert!((on.engagement_after(p, 0.3, 0.0) - 0.3).abs() < 1e-15);
         }
         let e = off.engagement_after(&em, 1.0, 0.03);
-        assert!((e - (-1f64).exp()).abs() < 1e-15, "{e}");
+        assert!((e - libm::exp(-1f64)).abs() < 1e-15, "{e}");
         let e = off.engagement_after(&fr, 1.0, 0.02);
-        assert!((e - (-1f64).exp()).abs() < 1e-15, "{e}");
+        assert!((e - libm::exp(-1f64)).abs() < 1e-15, "{e}");
     }
 
     /// The data-sheet times of the module docs: pull-in `tau_on ln 2` = 13.9 ms after the
@@ -85,14 +85,14 @@ mod tests {
     fn armature_switches_at_the_closed_form_times() {
         let p = params(ClutchModel::Electromagnetic);
         let pull_in = clutch(true, false).armature_switch_in(&p, 0.0).unwrap();
-        assert!((pull_in - 0.02 * 2f64.ln()).abs() < 1e-15, "{pull_in}");
+        assert!((pull_in - 0.02 * libm::log(2f64)).abs() < 1e-15, "{pull_in}");
         assert!((pull_in - p.clutch_response_time()).abs() < 1e-15);
         assert!((clutch(true, false).engagement_after(&p, 0.0, pull_in) - 0.5).abs() < 1e-15);
         let release = clutch(false, true).armature_switch_in(&p, 1.0).unwrap();
-        assert!((release - 0.03 * 4f64.ln()).abs() < 1e-15, "{release}");
+        assert!((release - 0.03 * libm::log(4f64)).abs() < 1e-15, "{release}");
         assert!((clutch(false, true).engagement_after(&p, 1.0, release) - 0.25).abs() < 1e-15);
         let shortest = clutch(false, true).armature_switch_in(&p, 0.5).unwrap();
-        assert!((shortest - 0.03 * 2f64.ln()).abs() < 1e-15, "{shortest}");
+        assert!((shortest - 0.03 * libm::log(2f64)).abs() < 1e-15, "{shortest}");
         // already past the threshold: now; command and armature agree: never
         assert_eq!(clutch(true, false).armature_switch_in(&p, 0.7), Some(0.0));
         assert_eq!(clutch(false, true).armature_switch_in(&p, 0.1), Some(0.0));

@@ -109,8 +109,8 @@ impl ClutchParams {
     pub fn clutch_response_time(&self) -> f64 {
         match self.clutch_model {
             ClutchModel::Rigid => 0.0,
-            ClutchModel::Friction => self.clutch_time_constant * 2f64.ln(),
-            ClutchModel::Electromagnetic => -self.clutch_time_constant * (1.0 - self.clutch_pull_in_current).ln(),
+            ClutchModel::Friction => self.clutch_time_constant * libm::log(2f64),
+            ClutchModel::Electromagnetic => -self.clutch_time_constant * libm::log(1.0 - self.clutch_pull_in_current),
         }
     }
 

@@ -447,7 +447,7 @@ pub fn normal_noise(n: usize, seed: u64) -> Vec<f64> {
     (0..n)
         .map(|_| {
             let (u1, u2) = (next().max(1e-300), next());
-            (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+            (-2.0 * libm::log(u1)).sqrt() * libm::cos(2.0 * std::f64::consts::PI * u2)
         })
         .collect()
 }

@@ -189,11 +189,11 @@ fn sbx(cfg: &Nsga2Config, bounds: &[(f64, f64)], p1: &[f64], p2: &[f64], rng: &m
         let (y1, y2) = if p1[i] < p2[i] { (p1[i], p2[i]) } else { (p2[i], p1[i]) };
         let u = rng.random::<f64>();
         let betaq = |beta: f64| -> f64 {
-            let alpha = 2.0 - beta.powf(-(eta + 1.0));
+            let alpha = 2.0 - libm::pow(beta, -(eta + 1.0));
             if u <= 1.0 / alpha {
-                (u * alpha).powf(1.0 / (eta + 1.0))
+                libm::pow(u * alpha, 1.0 / (eta + 1.0))
             } else {
-                (1.0 / (2.0 - u * alpha)).powf(1.0 / (eta + 1.0))
+                libm::pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
             }
         };
         let b1 = betaq(1.0 + 2.0 * (y1 - yl) / (y2 - y1));
@@ -228,11 +228,11 @@ fn polynomial_mutation(cfg: &Nsga2Config, bounds: &[(f64, f64)], x: &mut [f64], 
         let u = rng.random::<f64>();
         let pow = 1.0 / (eta + 1.0);
         let dq = if u <= 0.5 {
-            let val = 2.0 * u + (1.0 - 2.0 * u) * (1.0 - d1).powf(eta + 1.0);
-            val.powf(pow) - 1.0
+            let val = 2.0 * u + (1.0 - 2.0 * u) * libm::pow(1.0 - d1, eta + 1.0);
+            libm::pow(val, pow) - 1.0
         } else {
-            let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * (1.0 - d2).powf(eta + 1.0);
-            1.0 - val.powf(pow)
+            let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * libm::pow(1.0 - d2, eta + 1.0);
+            1.0 - libm::pow(val, pow)
         };
         x[i] = (y + dq * (yu - yl)).clamp(yl, yu);
     }

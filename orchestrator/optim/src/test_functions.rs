@@ -8,7 +8,7 @@ pub fn sphere(x: &[f64]) -> f64 {
 /// Rastrigin, `10 n + sum (x_i^2 - 10 cos 2 pi x_i)`, usually on `[-5.12, 5.12]^n`; minimum 0 at
 /// the origin, local minima near every integer point (value about `sum k_i^2` there).
 pub fn rastrigin(x: &[f64]) -> f64 {
-    10.0 * x.len() as f64 + x.iter().map(|v| v * v - 10.0 * (2.0 * std::f64::consts::PI * v).cos()).sum::<f64>()
+    10.0 * x.len() as f64 + x.iter().map(|v| v * v - 10.0 * libm::cos(2.0 * std::f64::consts::PI * v)).sum::<f64>()
 }
 
 /// ZDT1 (Zitzler, Deb and Thiele 2000) on `[0, 1]^n` (n = 30 usually): `f1 = x1`,

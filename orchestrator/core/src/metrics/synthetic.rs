@@ -53,7 +53,7 @@ pub fn run(mode: f64) -> Map<String, Value> {
         let t = k as f64 * h;
         // Cadence error: 0.5 sin(2 pi t) rad/s (whole periods in [2, 10)), plus a big error
         // before the window that must not count.
-        let e = if t < 2.0 { 100.0 } else { 0.5 * (2.0 * PI * t).sin() };
+        let e = if t < 2.0 { 100.0 } else { 0.5 * libm::sin(2.0 * PI * t) };
         // Right leg stimulated at 200 us for the first quarter of each second, left at 100 us
         // for the second quarter.
         let ph = k % 200;
@@ -84,7 +84,7 @@ pub fn run(mode: f64) -> Map<String, Value> {
             TAU * t,
             0.15,
             // alpha = 2 sin(2 pi t): I alpha w positive half of the time
-            2.0 * (2.0 * PI * t).sin(),
+            2.0 * libm::sin(2.0 * PI * t),
             150.0,
         ];
         m.sample(t, &v).unwrap();
