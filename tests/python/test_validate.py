@@ -4,11 +4,14 @@
 from __future__ import annotations
 
 import ctypes
+import os
 import subprocess
 import sys
 import zipfile
 
+import fmpy
 import fmpy.validation
+import pytest
 
 from harness import MD_DIR, require_file
 
@@ -63,6 +66,20 @@ def test_archive_layout(fmu_id, fmu_path, md):
         names = z.namelist()
     assert f"binaries/linux64/{mid}.so" in names, f"{fmu_path.name} holds {names}"
     assert f"binaries/linux64/lib{mid}.so" not in names
+
+
+def test_archive_platforms(fmu_id, fmu_path):
+    """Every platform's library (README, "Platforms"): FMPy finds linux64 and win64, and the
+    aarch64-linux folder (the FMI 3.0 tuple) holds the ARM one, none with the `lib` prefix."""
+    if os.environ.get("FESCYCLE_NATIVE_ONLY", "0") not in ("", "0"):
+        pytest.skip("FESCYCLE_NATIVE_ONLY: the FMUs carry linux64 binaries only")
+    platforms = fmpy.supported_platforms(str(fmu_path))
+    assert "linux64" in platforms and "win64" in platforms, f"{fmu_path.name}: FMPy finds {platforms}"
+    with zipfile.ZipFile(fmu_path) as z:
+        names = z.namelist()
+    for lib in (f"binaries/win64/{fmu_id}.dll", f"binaries/aarch64-linux/{fmu_id}.so"):
+        assert lib in names, f"{fmu_path.name} has no {lib}: {names}"
+    assert not [n for n in names if n.startswith("binaries/") and "/lib" in n], names
 
 
 def test_all_34_functions_exported(unzipdir, md):

@@ -434,11 +434,11 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
         _ => "QEMU",
     };
     out.markdown.push_str(&format!(
-        "Each FMU's reference inputs replayed on each platform ({points} communication points of 5 ms; win64 under {}, aarch64-linux under {}), every output compared with `modelDescriptions/<id>_ref.csv`; cells: the library's size, the verdict.\n\n| FMU | archive | {} |\n|---|---:|{}\n",
-        platforms.iter().map(|p| format!("{p} ({})", runner(p))).collect::<Vec<_>>().join(" | "),
-        "---|".repeat(platforms.len()),
-        version_of(&wine().unwrap_or_default(), "Wine"),
-        version_of(Path::new("qemu-aarch64"), "QEMU"),
+        "Each FMU's reference inputs replayed on each platform ({points} communication points of 5 ms; win64 under {wine}, aarch64-linux under {qemu}), every output compared with `modelDescriptions/<id>_ref.csv`; cells: the library's size, the verdict.\n\n| FMU | archive | {header} |\n|---|---:|{dashes}\n",
+        header = platforms.iter().map(|p| format!("{p} ({})", runner(p))).collect::<Vec<_>>().join(" | "),
+        dashes = "---|".repeat(platforms.len()),
+        wine = version_of(&wine().unwrap_or_default(), "Wine"),
+        qemu = version_of(Path::new("qemu-aarch64"), "QEMU"),
     ));
     for (id, (size, libs)) in crate::FMUS.iter().zip(&cells) {
         let libs: Vec<String> = libs.iter().map(|(b, v)| format!("{}, {v}", megabytes(*b))).collect();
