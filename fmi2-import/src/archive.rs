@@ -45,6 +45,14 @@ pub const PLATFORM_ALIAS: Option<&str> = if cfg!(all(target_os = "linux", target
     None
 };
 
+/// Whether `rel` (a path inside an FMU) lies in the binaries folder of a platform other than
+/// this build's ([`PLATFORM`], [`PLATFORM_ALIAS`]): `binaries/<other>/...`.
+pub fn other_platform(rel: &Path) -> bool {
+    let mut parts = rel.components().map(|c| c.as_os_str());
+    let (Some(top), Some(platform), Some(_)) = (parts.next(), parts.next(), parts.next()) else { return false };
+    top == "binaries" && platform != PLATFORM && PLATFORM_ALIAS.is_none_or(|a| platform != a)
+}
+
 /// The platforms an archive has a shared library for: the folders `binaries/<platform>/`
 /// that hold a `.dll`, `.so` or `.dylib` file, each named once, in the archive's order.
 pub fn platforms_in<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
@@ -104,7 +112,9 @@ impl Fmu {
         let mut archive = open_zip(path)?;
         let names: Vec<String> = archive.file_names().map(str::to_string).collect();
         let xml = read_model_description(path, &mut archive, &limits)?;
-        let dir = unpack::unpack(&mut archive, "fmu", &limits).map_err(unpack_err)?;
+        // The libraries of other platforms stay in the archive: unpacking them (two thirds of
+        // this project's FMUs) would only cost time.
+        let dir = unpack::unpack_except(&mut archive, "fmu", &limits, other_platform).map_err(unpack_err)?;
         let info = model_info_of(path, xml)?;
 
         let rel_in = |platform: &str| format!("binaries/{platform}/{}.{LIB_SUFFIX}", info.model_identifier);
@@ -320,6 +330,20 @@ mod tests {
         assert!(matches!(e, Error::MissingBinary { .. }), "{msg}");
         assert!(msg.contains("no binary for this platform (linux64)"), "{msg}");
         assert!(msg.contains("binaries/linux64/fes_bike.so") && msg.contains("it has binaries for win64 only"), "{msg}");
+    }
+
+    #[test]
+    fn only_this_platforms_binaries_are_unpacked() {
+        assert!(!other_platform(Path::new(&format!("binaries/{PLATFORM}/m.so"))));
+        assert!(other_platform(Path::new("binaries/some-other-platform/m.dll")));
+        assert!(other_platform(Path::new("binaries/some-other-platform/sub/dep.dll")));
+        assert!(!other_platform(Path::new("binaries/readme.txt")));
+        assert!(!other_platform(Path::new("binaries/some-other-platform")));
+        assert!(!other_platform(Path::new("resources/binaries/x/y")));
+        assert!(!other_platform(Path::new("modelDescription.xml")));
+        if let Some(alias) = PLATFORM_ALIAS {
+            assert!(!other_platform(Path::new(&format!("binaries/{alias}/m.so"))));
+        }
     }
 
     #[test]

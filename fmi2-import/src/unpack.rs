@@ -172,10 +172,23 @@ fn plan<R: Read + Seek>(zip: &mut zip::ZipArchive<R>, limits: &Limits) -> Result
 /// documentation](self)). The error is the reason, naming the entry; the caller names the
 /// archive.
 pub fn unpack<R: Read + Seek>(zip: &mut zip::ZipArchive<R>, kind: &str, limits: &Limits) -> Result<tempfile::TempDir, String> {
+    unpack_except(zip, kind, limits, |_| false)
+}
+
+/// [`unpack`], leaving out the entries whose path (relative to the archive's root) `skip`
+/// names: an FMU's libraries for other platforms, say, which would only cost time to write.
+/// Every entry is still checked against the rules and the limits first, so an archive that
+/// [`unpack`] refuses is refused here too.
+pub fn unpack_except<R: Read + Seek>(
+    zip: &mut zip::ZipArchive<R>,
+    kind: &str,
+    limits: &Limits,
+    skip: impl Fn(&Path) -> bool,
+) -> Result<tempfile::TempDir, String> {
     let entries = plan(zip, limits)?;
     let dir = crate::temp::temp_folder(kind).map_err(|e| format!("cannot create a temporary folder in {}: {e}", std::env::temp_dir().display()))?;
     let mut written: u64 = 0;
-    for p in &entries {
+    for p in entries.iter().filter(|p| !skip(&p.rel)) {
         let out = dir.path().join(&p.rel);
         let entry = |why: String| format!("entry `{}` {why}", clip(&p.name));
         if p.folder {

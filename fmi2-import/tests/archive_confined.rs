@@ -105,6 +105,10 @@ fn finding_1_a_symlinked_binaries_folder_is_refused() {
     let p = evil(d.path(), &[], |z| z.add_symlink("binaries/linux64/libc.so", "/lib/libc.so.6", SimpleFileOptions::default()).unwrap(), |_| {});
     let msg = open_err(&p).1;
     assert!(msg.contains("entry `binaries/linux64/libc.so` is a symbolic link"), "{msg}");
+    // Another platform's folder is not unpacked, but is checked all the same.
+    let p = evil(d.path(), &[], |z| z.add_symlink("binaries/other-platform/x.so", "/lib/libc.so.6", SimpleFileOptions::default()).unwrap(), |_| {});
+    let msg = open_err(&p).1;
+    assert!(msg.contains("entry `binaries/other-platform/x.so` is a symbolic link"), "{msg}");
 }
 
 #[test]
@@ -214,7 +218,10 @@ fn the_packaged_fmu_still_opens_and_its_folder_goes_with_it() {
     let dir = PathBuf::from(fmu.resource_uri().trim_start_matches("file://")).parent().unwrap().to_path_buf();
     let name = dir.file_name().unwrap().to_string_lossy().into_owned();
     assert!(name.starts_with(&format!("fescycle-fmu-{}-", std::process::id())), "{name}");
-    assert!(dir.join("binaries/linux64/fes_bike.so").is_file());
+    assert!(dir.join(format!("binaries/{}/fes_bike.so", fmi2_import::PLATFORM)).is_file());
+    // The archive's libraries for the other platforms stay in it.
+    let folders: Vec<String> = std::fs::read_dir(dir.join("binaries")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(folders, [fmi2_import::PLATFORM], "unpacked binaries");
     drop(fmu);
     assert!(!dir.exists(), "{} is removed with the FMU", dir.display());
 }
