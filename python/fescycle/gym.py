@@ -6,7 +6,8 @@ Sugeno clutch logic) whose muscles' pulse widths are the agent's actions: the co
 FMU's pulse-width connections are cut and the agent drives ``muscle_right.pulse_width`` and
 ``muscle_left.pulse_width`` (us, in [0, ``pulse_width_max``]) every ``action_period``
 seconds; with ``clutch_action=True`` it drives ``bike.clutch_command`` too (engaged when the
-action is >= 0.5) instead of the controller's clutch logic. The controller FMU still runs
+action is >= 0.5) instead of the controller's clutch logic. An action outside the action
+space is clipped into it; a non-finite one (NaN, +-inf) raises ``FescycleError`` naming it. The controller FMU still runs
 (its clutch logic, its cadence error). Each muscle's ``stimulation_phase`` input, which the
 force-drop indicator (eq. 2.6) counts stimuli by, follows the agent's pulses (push while a
 pulse is given), as ``fes_controller``'s learned-pattern law 3 sets it; the muscles' fatigue
@@ -275,7 +276,15 @@ class _Core:
             want = (len(self.actions),) if self.n == 1 else (self.n, len(self.actions))
             raise _native.FescycleError(f"actions of shape {a.shape}: expected {want} ({', '.join(self.actions)})")
         a = a.reshape(self.n, len(self.actions))
-        a = np.clip(np.nan_to_num(a, nan=0.0, posinf=self.pw_max, neginf=0.0), self.action_space.low, self.action_space.high)
+        bad = np.argwhere(~np.isfinite(a))
+        if bad.size:
+            k, j = (int(v) for v in bad[0])
+            where = f"system {k}'s " if self.n > 1 else ""
+            raise _native.FescycleError(
+                f"{where}action {j} ({self.actions[j]}) is {a[k, j]}: actions must be finite "
+                f"({len(bad)} non-finite value{'s' if len(bad) > 1 else ''}; a policy that outputs NaN has diverged)"
+            )
+        a = np.clip(a, self.action_space.low, self.action_space.high)
         if a.shape[1] == 3:
             a[:, 2] = (a[:, 2] >= 0.5).astype(np.float64)
         return a

@@ -90,8 +90,15 @@ def test_bad_settings_name_themselves():
     venv.reset(seed=0)
     with pytest.raises(FescycleError, match="4 subjects for 2 systems"):
         venv.reset(options={"subjects": [fg.NOMINAL_SUBJECT] * 4})
-    # Non-finite actions are clipped into the action space (NaN -> 0), never sent on.
-    o, r, *_ = venv.step(np.array([[np.nan, np.inf], [-np.inf, 1e9]]))
+    # A non-finite action is an error naming it, never clipped into a value (NaN was 0 us,
+    # +inf the maximum); a finite one outside the action space is clipped into it.
+    with pytest.raises(FescycleError, match=r"system 1's action 0 \(muscle_right.pulse_width\) is nan: actions must be finite \(2 non-finite values"):
+        venv.step(np.array([[0.0, 100.0], [np.nan, np.inf]]))
+    single = fg.FesCyclingEnv(episode_seconds=1.0)
+    single.reset(seed=0)
+    with pytest.raises(FescycleError, match=r"^action 1 \(muscle_left.pulse_width\) is -inf"):
+        single.step(np.array([0.0, -np.inf]))
+    o, r, *_ = venv.step(np.array([[-5.0, 1e9], [0.0, 100.0]]))
     assert np.isfinite(o).all() and np.isfinite(r).all()
     native = fescycle._native.VecEnv("ch4.5.2", 1, ["muscle_right.pulse_width"], ["bike.crank_speed"])
     with pytest.raises(FescycleError, match="must be finite"):
