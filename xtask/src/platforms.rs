@@ -132,7 +132,12 @@ pub fn ensure_build_tools() -> Result<(), String> {
     let installed = Command::new("rustup")
         .args(["target", "list", "--installed"])
         .output()
-        .map_err(|e| format!("cannot run rustup to list the installed targets: {e}"))?;
+        .map_err(|e| {
+            format!(
+                "cannot run rustup to list the installed Rust targets ({e}): the win64 and aarch64-linux binaries need the targets {} of a rustup toolchain; build the linux64 binaries alone with `cargo xtask package --native-only` ({NATIVE_ONLY_ENV}=1)",
+                CROSS.map(|c| c.triple).join(" and ")
+            )
+        })?;
     let installed = String::from_utf8_lossy(&installed.stdout).to_string();
     let missing: Vec<&str> = CROSS.iter().map(|c| c.triple).filter(|t| !installed.lines().any(|l| l.trim() == *t)).collect();
     if !missing.is_empty() {

@@ -107,6 +107,11 @@ fn libclang_env(python: &Path) -> Vec<(String, String)> {
 }
 
 pub fn run(python_tests: bool, platforms: Platforms) -> Result<(), String> {
+    if platforms == Platforms::Native {
+        // The tests that look for every platform's binaries (tests/python/test_validate.py)
+        // read it from the environment. Set before any thread starts.
+        std::env::set_var(platforms::NATIVE_ONLY_ENV, "1");
+    }
     let fmu_dir = target_dir().join("fmu");
     let test_fmu_dir = target_dir().join("fmu-test");
     eprintln!("==> package the FMUs into {} and the test FMUs into {}", fmu_dir.display(), test_fmu_dir.display());
