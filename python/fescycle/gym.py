@@ -408,4 +408,11 @@ class FesCyclingVectorEnv(gym.vector.VectorEnv):
         self._core.close()
 
 
-gym.register(id="fescycle/FesCycling-v0", entry_point="fescycle.gym:FesCyclingEnv")
+# `gymnasium.make` gives the single environment, `gymnasium.make_vec` the Rust-vectorised one
+# (its default mode when a vector entry point is registered, or
+# vectorization_mode="vector_entry_point"); "sync" and "async" still wrap single ones.
+gym.register(
+    id="fescycle/FesCycling-v0",
+    entry_point="fescycle.gym:FesCyclingEnv",
+    vector_entry_point="fescycle.gym:FesCyclingVectorEnv",
+)

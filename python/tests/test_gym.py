@@ -321,3 +321,23 @@ def test_step_and_strength_come_from_the_scenario(tmp_path):
         runs.append(np.array(obs))
     assert np.array_equal(runs[0], runs[1])
     assert not np.array_equal(runs[0], runs[2]), "strength scales the scenario's forces"
+
+
+def test_make_vec_returns_the_rust_vectorised_environment():
+    """`gymnasium.make_vec` with the registered vector entry point (issue 25): the Rust systems,
+    with the spec Gymnasium records, stepping as FesCyclingVectorEnv does."""
+    import gymnasium
+
+    for mode in ("vector_entry_point", None):
+        kwargs = {} if mode is None else {"vectorization_mode": mode}
+        venv = gymnasium.make_vec("fescycle/FesCycling-v0", num_envs=3, episode_seconds=1.0, **kwargs)
+        assert isinstance(venv.unwrapped, fg.FesCyclingVectorEnv), type(venv.unwrapped)
+        assert venv.num_envs == 3 and venv.unwrapped.spec.kwargs["vectorization_mode"] == "vector_entry_point"
+        obs, _ = venv.reset(seed=0)
+        assert obs.shape == (3,) + venv.single_observation_space.shape
+        obs, rew, term, trunc, _ = venv.step(np.full((3, 2), 150.0, dtype=np.float32))
+        assert obs.shape[0] == 3 and rew.shape == (3,) and np.isfinite(rew).all()
+        venv.close()
+    sync = gymnasium.make_vec("fescycle/FesCycling-v0", num_envs=2, vectorization_mode="sync", episode_seconds=1.0)
+    assert isinstance(sync, gymnasium.vector.SyncVectorEnv)
+    sync.close()
