@@ -341,11 +341,18 @@ def compare_table(res: dict, policy: Optional[dict] = None) -> str:
 # ----- environment throughput -----
 
 def _push_arcs(obs: np.ndarray) -> np.ndarray:
-    """The benchmark's policy: 200 us on each leg over 10-150 deg of its own crank angle (from
-    the default observations' sin and cos), nothing elsewhere: the crank keeps turning."""
+    """The benchmark's policy: 250 us on each leg over 10-150 deg of its own crank angle (from
+    the default observations' sin and cos), nothing elsewhere. The crank keeps turning, at
+    about 53 rpm on the nominal subject (``python/tests/test_gym.py`` checks it pedals);
+    200 us over the same arc only rocks it, so a throughput measured with it would be that of
+    a stalled system."""
     angle = np.mod(np.arctan2(obs[:, 0], obs[:, 1]), TAU)
     own = np.stack([angle, np.mod(angle + math.pi, TAU)], axis=1)
-    return np.where((own > math.radians(10)) & (own < math.radians(150)), 200.0, 0.0).astype(np.float32)
+    return np.where((own > math.radians(10)) & (own < math.radians(150)), PUSH_ARC_US, 0.0).astype(np.float32)
+
+
+#: The benchmark policy's pulse width (us).
+PUSH_ARC_US = 250.0
 
 
 def bench(sizes=(1, 16, 256), seconds: float = 3.0, jobs: Optional[int] = None) -> list[dict]:

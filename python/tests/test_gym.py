@@ -341,3 +341,19 @@ def test_make_vec_returns_the_rust_vectorised_environment():
     sync = gymnasium.make_vec("fescycle/FesCycling-v0", num_envs=2, vectorization_mode="sync", episode_seconds=1.0)
     assert isinstance(sync, gymnasium.vector.SyncVectorEnv)
     sync.close()
+
+
+def test_the_benchmark_policy_pedals():
+    """`python -m fescycle.learn bench` times a policy that turns the crank (issue 25: its
+    earlier 200 us arc rocked the crank at a mean of 0.9 rpm, so it timed a stalled system)."""
+    venv = fg.FesCyclingVectorEnv(2, randomize=False, episode_seconds=10.0)
+    obs, _ = venv.reset(seed=0)
+    speed = list(fg.DEFAULT_OBSERVATIONS).index("crank_speed")
+    rpm = []
+    for k in range(200):
+        obs, _, term, trunc, _ = venv.step(learn._push_arcs(obs))
+        assert not term.any(), f"stalled at step {k}"
+        rpm.append(obs[:, speed] * 30 / np.pi)
+    mean = np.mean(rpm[20:], axis=0)
+    assert (mean > 40).all(), f"mean cadence {mean} rpm"
+    venv.close()
