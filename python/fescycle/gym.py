@@ -27,6 +27,9 @@ rpm), ``right_knee_angle``, ``right_knee_speed``, ``left_knee_angle``, ``left_kn
 **Reward** per action, following the thesis's objectives (cadence tracking, eq. 6.1;
 stimulation cost; fatigue):
 ``-((e / 10 rpm)^2 + stimulation_weight * ((pw_r + pw_l) / (2 pw_max))^2 + fatigue_weight * (fitness lost in this action))``.
+``info`` carries the step's ``cadence_error_rpm`` (e), ``stimulation`` ((pw_r + pw_l) /
+(2 pw_max)) and ``pulse_width_us`` (the pulse widths applied, right and left, after clipping);
+arrays over systems in the vector environment.
 
 **Episodes** last ``episode_seconds`` (truncation); an episode terminates when the crank
 stalls (cadence below ``stall_rpm`` for ``stall_seconds``).
@@ -308,7 +311,7 @@ class _Core:
             self.t[~active] = 0
         terminated = self.stalled >= self.stall_actions
         truncated = np.asarray(done, dtype=bool) & ~terminated
-        return reward, terminated, truncated, e, stim
+        return reward, terminated, truncated, e, stim, a[:, :2].copy()
 
 
 class FesCyclingEnv(gym.Env):
@@ -354,9 +357,10 @@ class FesCyclingEnv(gym.Env):
         return self._core.features(self._core.raw)[0], {"subject": self.subject}
 
     def step(self, action):
-        r, term, trunc, e, stim = self._core.step(action)
+        r, term, trunc, e, stim, pw = self._core.step(action)
         obs = self._core.features(self._core.raw)[0]
-        return obs, float(r[0]), bool(term[0]), bool(trunc[0]), {"cadence_error_rpm": float(e[0]), "stimulation": float(stim[0])}
+        info = {"cadence_error_rpm": float(e[0]), "stimulation": float(stim[0]), "pulse_width_us": pw[0]}
+        return obs, float(r[0]), bool(term[0]), bool(trunc[0]), info
 
     def close(self):
         """Free the system; ``step()`` and ``reset()`` raise :class:`FescycleError` after."""
@@ -396,12 +400,12 @@ class FesCyclingVectorEnv(gym.vector.VectorEnv):
         ended = np.flatnonzero(self._ended)
         if len(ended):
             self._core.reset(ended.tolist(), self.np_random, None)  # one parallel call
-        r, term, trunc, e, stim = self._core.step(np.asarray(actions), None if len(ended) == 0 else ~self._ended)
+        r, term, trunc, e, stim, pw = self._core.step(np.asarray(actions), None if len(ended) == 0 else ~self._ended)
         r[self._ended] = 0.0
         term[self._ended] = False
         trunc[self._ended] = False
         self._ended = term | trunc
-        return self._core.features(self._core.raw), r, term, trunc, {"cadence_error_rpm": e, "stimulation": stim}
+        return self._core.features(self._core.raw), r, term, trunc, {"cadence_error_rpm": e, "stimulation": stim, "pulse_width_us": pw}
 
     def close_extras(self, **kwargs):
         """Free the systems (``close()``); ``step()`` and ``reset()`` raise :class:`FescycleError` after."""

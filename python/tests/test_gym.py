@@ -98,8 +98,11 @@ def test_bad_settings_name_themselves():
     single.reset(seed=0)
     with pytest.raises(FescycleError, match=r"^action 1 \(muscle_left.pulse_width\) is -inf"):
         single.step(np.array([0.0, -np.inf]))
-    o, r, *_ = venv.step(np.array([[-5.0, 1e9], [0.0, 100.0]]))
+    o, r, _, _, info = venv.step(np.array([[-5.0, 1e9], [0.0, 100.0]]))
     assert np.isfinite(o).all() and np.isfinite(r).all()
+    # info: the pulse widths applied, after clipping, per system.
+    assert info["pulse_width_us"].tolist() == [[0.0, venv._core.pw_max], [0.0, 100.0]], info
+    assert info["cadence_error_rpm"].shape == (2,) and info["stimulation"].shape == (2,)
     native = fescycle._native.VecEnv("ch4.5.2", 1, ["muscle_right.pulse_width"], ["bike.crank_speed"])
     with pytest.raises(FescycleError, match="must be finite"):
         native.step([float("nan")])
