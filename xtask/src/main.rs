@@ -259,7 +259,6 @@ fn results(rest: &[String]) -> Result<(), String> {
 
 /// `cargo xtask digests`.
 fn digests() -> Result<(), String> {
-    use sha2::{Digest, Sha256};
     let fmu_dir = target_dir().join("fmu");
     package::package(&fmu_dir, package::Platforms::choose(false))?;
     let scenarios = root().join("orchestrator").join("scenarios");
@@ -288,13 +287,19 @@ fn digests() -> Result<(), String> {
         }
         let csv = out.join("results.csv");
         let bytes = std::fs::read(&csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
-        lines.push_str(&format!("{}  {name}\n", Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect::<String>()));
+        lines.push_str(&format!("{}  {name}\n", sha256_hex(&bytes)));
     }
     let path = scenarios.join("results.sha256");
     std::fs::write(&path, &lines).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     print!("{lines}");
     println!("{}", path.display());
     Ok(())
+}
+
+/// The SHA-256 of `bytes` in lower-case hex, as `sha256sum` and `results.sha256` write it.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// `cargo xtask md-draft <model>`: the modelDescription drafted from the model's Rust

@@ -90,7 +90,7 @@ fn package_sets(sets: &[(&[&str], &Path)], platforms: Platforms, cross_programs:
             let xml = fs::read_to_string(&xml_path).map_err(|e| format!("cannot read {}: {e}", xml_path.display()))?;
             let parsed = md::parse(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
             let read = |p: PathBuf| fs::read(&p).map_err(|e| format!("cannot read {}: {e}", p.display()));
-            let mut libs = vec![(format!("binaries/linux64/{id}.so"), read(target_dir().join("release").join(format!("lib{id}.so")))?)];
+            let mut libs = vec![(platforms::native_fmu_library(id), read(target_dir().join("release").join(format!("lib{id}.so")))?)];
             if platforms == Platforms::All && FMUS.contains(id) {
                 for c in CROSS {
                     libs.push((c.fmu_library(id), read(c.built_library(id))?));

@@ -57,6 +57,14 @@ pub const AARCH64_LINUX: Cross = Cross {
 /// The cross-built platforms, in the order the archives list them after linux64.
 pub const CROSS: [&Cross; 2] = [&WIN64, &AARCH64_LINUX];
 
+/// The build machine's platform folder (x86_64 Linux, built without `--target`).
+pub const NATIVE: &str = "linux64";
+
+/// Its shared library of the cdylib `id` inside an FMU.
+pub fn native_fmu_library(id: &str) -> String {
+    format!("binaries/{NATIVE}/{id}.so")
+}
+
 /// The C library (sysroot) of the aarch64 cross toolchain, for `qemu-aarch64 -L`.
 pub const AARCH64_SYSROOT: &str = "/usr/aarch64-linux-gnu";
 
@@ -265,6 +273,8 @@ pub fn wine_bin(programs: &[&str]) -> Result<PathBuf, String> {
 /// How the replay program runs on one platform.
 struct Runner {
     platform: &'static str,
+    /// How it runs here: natively, under Wine, under QEMU.
+    how: &'static str,
     /// Makes the command with the program, to which the arguments are appended.
     command: Box<dyn Fn() -> Result<Command, String>>,
     /// Turns a path into the program's view of it.
@@ -296,13 +306,15 @@ fn runners() -> Result<Vec<Runner>, String> {
     }
     Ok(vec![
         Runner {
-            platform: "linux64",
+            platform: NATIVE,
+            how: "native",
             command: Box::new(|| Ok(Command::new(target_dir().join("release").join("fmu-replay")))),
             path: unix_path,
         },
-        Runner { platform: WIN64.fmi, command: Box::new(move || wine_command(&wine_dir.join("fmu-replay.exe"))), path: wine_path },
+        Runner { platform: WIN64.fmi, how: "Wine", command: Box::new(move || wine_command(&wine_dir.join("fmu-replay.exe"))), path: wine_path },
         Runner {
             platform: AARCH64_LINUX.fmi,
+            how: "QEMU",
             command: Box::new(move || {
                 let mut c = qemu_command(&AARCH64_LINUX.program("fmu-replay"));
                 c.env("FESCYCLE_FMU_WORKER", &worker);
@@ -373,13 +385,12 @@ fn megabytes(bytes: u64) -> String {
 pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, String> {
     ensure_runners()?;
     let mut out = Outcome::new();
-    let platforms: Vec<&str> = std::iter::once("linux64").chain(CROSS.iter().map(|c| c.fmi)).collect();
     // Per FMU: archive size, and per platform the library's size and the replay's verdict.
     let mut cells: Vec<(u64, Vec<(u64, String)>)> = Vec::new();
     for id in crate::FMUS {
         let fmu = fmu_dir.join(format!("{id}.fmu"));
         let entries = zip_entries(&fmu)?;
-        let wanted: Vec<String> = std::iter::once(format!("binaries/linux64/{id}.so")).chain(CROSS.iter().map(|c| c.fmu_library(id))).collect();
+        let wanted: Vec<String> = std::iter::once(native_fmu_library(id)).chain(CROSS.iter().map(|c| c.fmu_library(id))).collect();
         let sizes: Vec<Option<u64>> = wanted.iter().map(|w| entries.iter().find(|e| &e.0 == w).map(|e| e.1)).collect();
         let missing: Vec<&str> = wanted.iter().zip(&sizes).filter(|(_, s)| s.is_none()).map(|(w, _)| w.as_str()).collect();
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
@@ -389,7 +400,8 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
     }
     let md = crate::root().join("modelDescriptions");
     let mut points = 0;
-    for (p, r) in runners()?.into_iter().enumerate() {
+    let runners = runners()?;
+    for (p, r) in runners.iter().enumerate() {
         let dir = target_dir().join("platform-test").join(r.platform);
         std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         for (i, id) in crate::FMUS.iter().enumerate() {
@@ -423,7 +435,7 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
             };
             cells[i].1[p].1 = verdict;
         }
-        if r.platform != "linux64" {
+        if r.platform != NATIVE {
             let probe = test_fmu_dir.join("feature_probe.fmu");
             let inputs = md.join("fes_bike_in.csv");
             let o = (r.command)()?.args([(r.path)(&probe), (r.path)(&inputs)]).output().map_err(|e| format!("cannot start the replay program: {e}"))?;
@@ -433,15 +445,10 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
             out.note(ok, format!("a linux64-only FMU on {}: {}", r.platform, err.trim()));
         }
     }
-    let runner = |p: &str| match p {
-        "linux64" => "native",
-        "win64" => "Wine",
-        _ => "QEMU",
-    };
     out.markdown.push_str(&format!(
         "Each FMU's reference inputs replayed on each platform ({points} communication points of 5 ms; win64 under {wine}, aarch64-linux under {qemu}), every output compared with `modelDescriptions/<id>_ref.csv`; cells: the library's size, the verdict.\n\n| FMU | archive | {header} |\n|---|---:|{dashes}\n",
-        header = platforms.iter().map(|p| format!("{p} ({})", runner(p))).collect::<Vec<_>>().join(" | "),
-        dashes = "---|".repeat(platforms.len()),
+        header = runners.iter().map(|r| format!("{} ({})", r.platform, r.how)).collect::<Vec<_>>().join(" | "),
+        dashes = "---|".repeat(runners.len()),
         wine = version_of(&wine().unwrap_or_default(), "Wine"),
         qemu = version_of(Path::new("qemu-aarch64"), "QEMU"),
     ));
@@ -480,7 +487,6 @@ fn zip_entries(path: &Path) -> Result<Vec<(String, u64)>, String> {
 /// with the packaged FMUs (whose win64 binaries it loads); each `results.csv` must have the
 /// SHA-256 recorded in `orchestrator/scenarios/results.sha256` from the linux64 runs.
 pub fn windows_master_tests(fmu_dir: &Path) -> Result<Outcome, String> {
-    use sha2::{Digest, Sha256};
     ensure_build_tools()?;
     ensure_runners()?;
     let started = std::time::Instant::now();
@@ -523,7 +529,7 @@ pub fn windows_master_tests(fmu_dir: &Path) -> Result<Outcome, String> {
         } else {
             match std::fs::read(&csv) {
                 Ok(bytes) => {
-                    let got: String = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
+                    let got = crate::sha256_hex(&bytes);
                     if got == want {
                         out.note(true, format!("{name}: results.csv ({} bytes) byte-identical to linux64's (SHA-256 {})", bytes.len(), &got[..16]));
                         format!("{} bytes, byte-identical (SHA-256 `{}`...)", bytes.len(), &got[..16])
