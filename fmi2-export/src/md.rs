@@ -26,7 +26,7 @@ pub const DISPLAY_UNITS: &[(&str, &str, f64)] = &[
 ];
 
 /// SI base-unit exponents (kg, m, s, rad) and factor of the units this project uses.
-fn base_unit(unit: &str) -> Option<(&'static str, f64)> {
+pub fn base_unit(unit: &str) -> Option<(&'static str, f64)> {
     Some(match unit {
         "m" => ("m=\"1\"", 1.0),
         "kg" => ("kg=\"1\"", 1.0),
@@ -54,7 +54,8 @@ fn base_unit(unit: &str) -> Option<(&'static str, f64)> {
     })
 }
 
-fn xml_escape(s: &str) -> String {
+/// Text as an XML attribute value.
+pub fn xml_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
@@ -92,29 +93,7 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
         M::MODEL_IDENTIFIER
     );
-    let units: BTreeSet<&str> = M::VARIABLES.iter().map(|v| v.unit).filter(|u| !u.is_empty()).collect();
-    if !units.is_empty() {
-        let _ = writeln!(s, "  <UnitDefinitions>");
-        for u in &units {
-            let displays: Vec<_> = DISPLAY_UNITS.iter().filter(|d| d.0 == *u).collect();
-            let base = base_unit(u).map(|(exp, factor)| {
-                if factor == 1.0 {
-                    format!("<BaseUnit {exp}/>")
-                } else {
-                    format!("<BaseUnit {exp} factor=\"{factor:e}\"/>")
-                }
-            });
-            let _ = write!(s, "    <Unit name=\"{}\">", xml_escape(u));
-            if let Some(b) = base {
-                let _ = write!(s, "{b}");
-            }
-            for d in displays {
-                let _ = write!(s, "<DisplayUnit name=\"{}\" factor=\"{}\"/>", xml_escape(d.1), d.2);
-            }
-            let _ = writeln!(s, "</Unit>");
-        }
-        let _ = writeln!(s, "  </UnitDefinitions>");
-    }
+    write_unit_definitions(&mut s, M::VARIABLES);
     write_type_definitions(&mut s, M::VARIABLES);
     let _ = writeln!(s, "  <LogCategories>");
     for (name, desc) in LOG_CATEGORIES {
@@ -196,6 +175,34 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
     s
 }
 
+/// `<UnitDefinitions>`: every unit the table uses, with its SI base units and the display
+/// units of [`DISPLAY_UNITS`] (the same element in FMI 2.0 and FMI 3.0).
+pub fn write_unit_definitions(s: &mut String, vars: &[Variable]) {
+    let units: BTreeSet<&str> = vars.iter().map(|v| v.unit).filter(|u| !u.is_empty()).collect();
+    if !units.is_empty() {
+        let _ = writeln!(s, "  <UnitDefinitions>");
+        for u in &units {
+            let displays: Vec<_> = DISPLAY_UNITS.iter().filter(|d| d.0 == *u).collect();
+            let base = base_unit(u).map(|(exp, factor)| {
+                if factor == 1.0 {
+                    format!("<BaseUnit {exp}/>")
+                } else {
+                    format!("<BaseUnit {exp} factor=\"{factor:e}\"/>")
+                }
+            });
+            let _ = write!(s, "    <Unit name=\"{}\">", xml_escape(u));
+            if let Some(b) = base {
+                let _ = write!(s, "{b}");
+            }
+            for d in displays {
+                let _ = write!(s, "<DisplayUnit name=\"{}\" factor=\"{}\"/>", xml_escape(d.1), d.2);
+            }
+            let _ = writeln!(s, "</Unit>");
+        }
+        let _ = writeln!(s, "  </UnitDefinitions>");
+    }
+}
+
 fn start_matches(rust: &Start, xml: Option<&str>) -> bool {
     match (rust, xml) {
         (Start::None, None) => true,
@@ -242,7 +249,7 @@ fn write_type_definitions(s: &mut String, vars: &[Variable]) {
 }
 
 /// `<Item name value [description]/>` lines.
-fn write_items(s: &mut String, items: &[ModeValue], indent: &str) {
+pub fn write_items(s: &mut String, items: &[ModeValue], indent: &str) {
     for i in items {
         let d = if i.description.is_empty() { String::new() } else { format!(" description=\"{}\"", xml_escape(i.description)) };
         let _ = writeln!(s, "{indent}<Item name=\"{}\" value=\"{}\"{d}/>", xml_escape(i.name), i.value);
@@ -251,7 +258,7 @@ fn write_items(s: &mut String, items: &[ModeValue], indent: &str) {
 
 /// The variables whose items the `fescycle` vendor annotation lists: Integer mode parameters
 /// (an Enumeration's items are those of its type).
-fn mode_variables(vars: &[Variable]) -> impl Iterator<Item = &Variable> {
+pub fn mode_variables(vars: &[Variable]) -> impl Iterator<Item = &Variable> {
     vars.iter().filter(|v| !v.items.is_empty() && !v.enumeration)
 }
 

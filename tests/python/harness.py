@@ -424,3 +424,20 @@ def run_case(slave: Slave, table: InputTable, first: int, last: int, record=True
         if record:
             rows.append(slave.all_outputs())
     return rows
+
+
+def fmu3_dir() -> Path:
+    """The FMI 3.0 archives: $FES_FMU3_DIR, or else the FMI 2.0 folder's name with "3"
+    (`target/fmu` -> `target/fmu3`, as `cargo xtask package` writes them)."""
+    env = os.environ.get("FES_FMU3_DIR")
+    return Path(env) if env else fmu_dir().with_name(fmu_dir().name + "3")
+
+
+def fmu3_file(fmu_id: str) -> Path:
+    """The FMI 3.0 archive of a shipped FMU (`feature_probe`: of the test FMU)."""
+    if fmu_id == "feature_probe":
+        d = probe_fmu_file().parent
+        path = d.with_name(d.name + "3") / "feature_probe.fmu"
+    else:
+        path = fmu3_dir() / f"{fmu_id}.fmu"
+    return require_file(path, f"FMI 3.0 FMU {fmu_id}:", "run `cargo xtask package --tests`")

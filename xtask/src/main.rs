@@ -305,12 +305,31 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 /// `cargo xtask md-draft <model>`: the modelDescription drafted from the model's Rust
 /// declarations (`fmi2_export::md::draft`).
 fn md_draft(model: &str) -> Result<String, String> {
-    use fmi2_export::md::draft;
+    md_draft_as(model, FmiVersion::V2)
+}
+
+/// The FMI version of an archive.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
+/// The modelDescription of `model` for `version`: FMI 2.0 drafted (the committed file is
+/// checked against it), FMI 3.0 as it ships (`fmi3_export::md::draft`, from the same
+/// variable table).
+pub fn md_draft_as(model: &str, version: FmiVersion) -> Result<String, String> {
+    fn of<M: fmi2_export::Model>(version: FmiVersion) -> String {
+        match version {
+            FmiVersion::V2 => fmi2_export::md::draft::<M>(),
+            FmiVersion::V3 => fmi3_export::md::draft::<M>(),
+        }
+    }
     Ok(match model {
-        "fes_bike" => draft::<fmu_bike::fmu::BikeFmu>(),
-        "fes_muscle" => draft::<fmu_muscle::fmu::MuscleFmu>(),
-        "fes_controller" => draft::<fmu_controller::fmu::ControllerFmu>(),
-        "feature_probe" => draft::<feature_probe::FeatureProbe>(),
+        "fes_bike" => of::<fmu_bike::fmu::BikeFmu>(version),
+        "fes_muscle" => of::<fmu_muscle::fmu::MuscleFmu>(version),
+        "fes_controller" => of::<fmu_controller::fmu::ControllerFmu>(version),
+        "feature_probe" => of::<feature_probe::FeatureProbe>(version),
         _ => return Err(format!("unknown model '{model}' (known: {})", FMUS.iter().chain(TEST_FMUS).copied().collect::<Vec<_>>().join(", "))),
     })
 }

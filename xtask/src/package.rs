@@ -10,6 +10,11 @@
 //! causality, variability, start value, unit and description), plus the reference result
 //! `documentation/<model>_in.csv` and `<model>_ref.csv` when they exist. Timestamps are fixed so the archive is
 //! reproducible.
+//!
+//! Beside each FMI 2.0 archive in `target/fmu` goes its FMI 3.0 archive in `target/fmu3`
+//! ([`fmi3_dir`]): the same libraries (they export the `fmi3*` functions too, `fmi3-export`) in
+//! the FMI 3.0 platform folders (`x86_64-linux`, `x86_64-windows`, `aarch64-linux`) and the
+//! FMI 3.0 modelDescription drafted from the same variable table (`fmi3_export::md::draft`).
 
 use crate::platforms::{self, CROSS};
 use crate::{root, target_dir, FMUS, TEST_FMUS};
@@ -99,8 +104,23 @@ fn package_sets(sets: &[(&[&str], &Path)], platforms: Platforms, cross_programs:
             let reference = root().join("modelDescriptions").join(format!("{id}_ref.csv"));
             let inputs = root().join("modelDescriptions").join(format!("{id}_in.csv"));
             let fmu = out.join(format!("{id}.fmu"));
-            write_fmu(&fmu, id, &xml, &libs, &documentation(&parsed), fs::read(&reference).ok(), fs::read(&inputs).ok())?;
+            let doc = documentation(&parsed);
+            let (reference, inputs) = (fs::read(&reference).ok(), fs::read(&inputs).ok());
+            write_fmu(&fmu, id, &xml, &libs, &doc, reference.clone(), inputs.clone())?;
             written.push(fmu);
+            // The FMI 3.0 archive: the same library (it exports the fmi3* functions too) in the
+            // FMI 3.0 platform folders, the modelDescription drafted from the same table.
+            let out3 = fmi3_dir(out);
+            fs::create_dir_all(&out3).map_err(|e| format!("cannot create {}: {e}", out3.display()))?;
+            let xml3 = crate::md_draft_as(id, crate::FmiVersion::V3)?;
+            let libs3: Vec<(String, Vec<u8>)> = libs.iter().map(|(name, bytes)| (fmi3_library(name), bytes.clone())).collect();
+            let doc3 = doc
+                .replace("FMI 2.0 Co-Simulation", "FMI 3.0 Co-Simulation")
+                .replace("GUID", "instantiationToken")
+                .replace("fmi2", "fmi3");
+            let fmu3 = out3.join(format!("{id}.fmu"));
+            write_fmu(&fmu3, id, &xml3, &libs3, &doc3, reference, inputs)?;
+            written.push(fmu3);
         }
     }
     python_data(&sets[0].1)?;
@@ -138,6 +158,22 @@ pub fn python_data(fmu_dir: &Path) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Where the FMI 3.0 archives of the FMI 2.0 ones in `out` go: `target/fmu` -> `target/fmu3`,
+/// `target/fmu-test` -> `target/fmu-test3`.
+pub fn fmi3_dir(out: &Path) -> PathBuf {
+    let name = out.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
+    out.with_file_name(format!("{name}3"))
+}
+
+/// `binaries/<fmi2 folder>/<file>` as FMI 3.0 names the folder.
+fn fmi3_library(fmi2_path: &str) -> String {
+    let mut parts: Vec<&str> = fmi2_path.split('/').collect();
+    if parts.len() == 3 {
+        parts[1] = platforms::fmi3_folder(parts[1]);
+    }
+    parts.join("/")
 }
 
 /// The committed modelDescription of a model: `modelDescriptions/<id>.xml` for the shipped

@@ -60,6 +60,17 @@ pub const CROSS: [&Cross; 2] = [&WIN64, &AARCH64_LINUX];
 /// The build machine's platform folder (x86_64 Linux, built without `--target`).
 pub const NATIVE: &str = "linux64";
 
+/// The FMI 3.0 name of an FMI 2.0 platform folder (FMI 3.0 section 2.5.1.1: `<arch>-<sys>`
+/// platform tuples; `aarch64-linux` is one already).
+pub fn fmi3_folder(fmi2: &str) -> &str {
+    match fmi2 {
+        "linux64" => "x86_64-linux",
+        "win64" => "x86_64-windows",
+        "darwin64" => "x86_64-darwin",
+        other => other,
+    }
+}
+
 /// Its shared library of the cdylib `id` inside an FMU.
 pub fn native_fmu_library(id: &str) -> String {
     format!("binaries/{NATIVE}/{id}.so")

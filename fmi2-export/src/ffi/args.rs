@@ -7,7 +7,7 @@ use crate::model::Model;
 use std::ffi::{c_char, CStr, CString};
 
 /// A C string for the importer: an interior NUL (which C cannot carry) becomes a space.
-pub(super) fn to_cstring(s: &str) -> CString {
+pub fn to_cstring(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
@@ -17,7 +17,7 @@ pub(super) fn to_cstring(s: &str) -> CString {
 ///
 /// # Safety
 /// `p` must be NULL or a valid NUL-terminated string that outlives `'a`.
-pub(super) unsafe fn text<'a>(p: *const c_char) -> Result<&'a str, String> {
+pub unsafe fn text<'a>(p: *const c_char) -> Result<&'a str, String> {
     if p.is_null() {
         return Err("is NULL".into());
     }
@@ -34,7 +34,7 @@ pub(super) unsafe fn text<'a>(p: *const c_char) -> Result<&'a str, String> {
 ///
 /// # Safety
 /// `p` must be NULL or valid for reading `n` elements during `'a`.
-pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -48,7 +48,7 @@ pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
 ///
 /// # Safety
 /// `p` must be NULL or valid for writing `n` elements during `'a`, and not aliased.
-pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -59,6 +59,6 @@ pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]
 }
 
 /// `fmi2Error` for a NULL argument, logged naming it.
-pub(super) fn null_arg<M: Model>(h: &mut Handle<M>, function: &str, what: &str) -> Status {
+pub fn null_arg<M: Model>(h: &mut Handle<M>, function: &str, what: &str) -> Status {
     h.instance.error(function, &format!("{what} is NULL"))
 }

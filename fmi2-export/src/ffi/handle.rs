@@ -35,9 +35,15 @@ impl<M: Model> Handle<M> {
     /// The magic number of `M`'s instances.
     const MAGIC: u64 = MAGIC_INSTANCE ^ guid_hash(M::GUID);
 
-    /// A new handle, marked as an instance of `M`.
-    pub(super) fn new(instance: Instance<M>) -> Self {
+    /// A new handle, marked as an instance of `M` (what `fmi2Instantiate`, and an FMI 3.0
+    /// glue's `fmi3InstantiateCoSimulation`, box and hand out).
+    pub fn new(instance: Instance<M>) -> Self {
         Handle { magic: Self::MAGIC, instance, strings: Vec::new() }
+    }
+
+    /// The instance behind the handle.
+    pub fn instance_mut(&mut self) -> &mut Instance<M> {
+        &mut self.instance
     }
 }
 

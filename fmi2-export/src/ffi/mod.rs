@@ -16,7 +16,7 @@
 //!
 //! - [`handle`]: what an `fmi2Component` points to, its check, and [`with`], the
 //!   `catch_unwind` every entry point on an instance runs in;
-//! - `args`: reading the C arguments (strings, arrays) safely;
+//! - [`args`]: reading the C arguments (strings, arrays) safely;
 //! - [`lifecycle`]: instantiation, set-up, initialisation, stepping, termination, reset,
 //!   debug logging;
 //! - [`values`]: `fmi2Get*`/`fmi2Set*` of the four base types;
@@ -25,7 +25,7 @@
 //! - `export`: the [`crate::export_fmu!`] macro, each symbol checked against its type in
 //!   [`functions`] (the standard's `fmi2FunctionTypes.h`).
 
-mod args;
+pub mod args;
 mod export;
 pub mod fmu_state;
 pub mod handle;

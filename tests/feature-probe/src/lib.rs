@@ -192,6 +192,7 @@ impl Model for FeatureProbe {
 }
 
 fmi2_export::export_fmu!(FeatureProbe);
+fmi3_export::export_fmu3!(FeatureProbe);
 
 #[cfg(test)]
 mod tests {
