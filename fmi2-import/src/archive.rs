@@ -83,12 +83,29 @@ const LIB_SUFFIX: &str = if cfg!(target_os = "windows") {
 pub struct Fmu {
     path: PathBuf,
     info: ModelInfo,
-    api: Fmi2Api,
+    api: Api,
+    /// FMI 3.0: the value references of its Enumeration variables.
+    enumerations: Vec<u32>,
     resource_uri: String,
     // Field order matters for drop: the library is unloaded before the directory goes.
     _library: Library,
     _dir: tempfile::TempDir,
 }
+
+/// The resolved functions of an FMU's library, by FMI version.
+#[derive(Clone, Copy)]
+pub enum Api {
+    V2(Fmi2Api),
+    /// An FMI 3.0 FMU.
+    V3(crate::fmi3::Fmi3Api),
+}
+
+/// The FMI 3.0 platform tuple of this build (`x86_64-linux`, `aarch64-linux`, ...): the
+/// folder an FMI 3.0 archive keeps this platform's library in.
+pub const PLATFORM3: &str = match PLATFORM_ALIAS {
+    Some(a) => a,
+    None => PLATFORM,
+};
 
 // SAFETY: `Fmi2Api` holds plain C function pointers into `_library`, which lives as long as
 // `Fmu`; the FMUs this project imports share no global state between instances (each
@@ -115,16 +132,20 @@ impl Fmu {
         // The libraries of other platforms stay in the archive: unpacking them (two thirds of
         // this project's FMUs) would only cost time.
         let dir = unpack::unpack_except(&mut archive, "fmu", &limits, other_platform).map_err(unpack_err)?;
-        let info = model_info_of(path, xml)?;
+        let (info, enumerations) = model_info_of(path, xml)?;
+        let v3 = enumerations.is_some();
+        // FMI 3.0 names the folder by its platform tuple; FMI 2.0 by its own name (or, as
+        // some exporters write it, the tuple).
+        let (first, second) = if v3 { (PLATFORM3, None) } else { (PLATFORM, PLATFORM_ALIAS) };
 
         let rel_in = |platform: &str| format!("binaries/{platform}/{}.{LIB_SUFFIX}", info.model_identifier);
         // Resolved inside the unpacked folder (which holds no symbolic links: defence in depth).
         let find = |rel: &str| -> std::result::Result<Option<PathBuf>, String> {
             Ok(unpack::inside(dir.path(), Path::new(rel))?.filter(|p| p.is_file()))
         };
-        let mut rel = rel_in(PLATFORM);
+        let mut rel = rel_in(first);
         let mut lib_path = find(&rel).map_err(unpack_err)?;
-        if let (None, Some(alias)) = (&lib_path, PLATFORM_ALIAS) {
+        if let (None, Some(alias)) = (&lib_path, second) {
             if let Some(p) = find(&rel_in(alias)).map_err(unpack_err)? {
                 (rel, lib_path) = (rel_in(alias), Some(p));
             }
@@ -133,7 +154,7 @@ impl Fmu {
             let platforms = platforms_in(names.iter().map(String::as_str));
             return Err(Error::MissingBinary {
                 fmu: path.to_path_buf(),
-                platform: PLATFORM.to_string(),
+                platform: first.to_string(),
                 expected: rel,
                 available: if platforms.is_empty() {
                     "it has no binaries at all".into()
@@ -147,9 +168,17 @@ impl Fmu {
             library: rel.clone(),
             reason,
         })?;
-        let resource_uri = file_uri(&dir.path().join("resources"));
+        // FMI 2.0 passes a file URI of the resources folder, FMI 3.0 its path (ending in a
+        // separator).
+        let resource_uri = if v3 {
+            let mut p = dir.path().join("resources").to_string_lossy().into_owned();
+            p.push(std::path::MAIN_SEPARATOR);
+            p
+        } else {
+            file_uri(&dir.path().join("resources"))
+        };
         // Loading runs its code: a child process does it first (crate::probe).
-        crate::probe::before_load(path, &lib_path, &rel, &info.guid, &resource_uri)?;
+        crate::probe::before_load(path, &lib_path, &rel, &info.guid, &resource_uri, v3)?;
         // SAFETY: loading a shared library runs its initialisers; an FMU binary is trusted
         // code by the nature of co-simulation (the user asked to run it), and it loaded
         // and instantiated in a child process without crashing.
@@ -158,18 +187,27 @@ impl Fmu {
             library: rel.clone(),
             reason: e.to_string(),
         })?;
-        // SAFETY: an FMI 2.0 binary; the signatures are the standard's.
-        let api = unsafe { Fmi2Api::resolve(&library, path, &rel)? };
-        // SAFETY: fmi2GetVersion returns a static C string.
-        let version = unsafe { c_text((api.get_version)()) };
-        if version != "2.0" {
+        // SAFETY: an FMI 2.0 (3.0) binary by its modelDescription; the signatures are the
+        // standard's. fmi2GetVersion (fmi3GetVersion) returns a static C string.
+        let (api, version, want, function) = unsafe {
+            if v3 {
+                let api = crate::fmi3::Fmi3Api::resolve(&library, path, &rel)?;
+                (Api::V3(api), c_text((api.get_version)()), "3.0", "fmi3GetVersion")
+            } else {
+                let api = Fmi2Api::resolve(&library, path, &rel)?;
+                (Api::V2(api), c_text((api.get_version)()), "2.0", "fmi2GetVersion")
+            }
+        };
+        if version != want {
+            let version = unpack::clip(&version);
             return Err(Error::LoadLibrary {
                 fmu: path.to_path_buf(),
                 library: rel,
-                reason: format!("fmi2GetVersion returns \"{version}\", not \"2.0\""),
+                reason: format!("{function} returns \"{version}\", not \"{want}\""),
             });
         }
-        Ok(Arc::new(Fmu { path: path.to_path_buf(), info, api, resource_uri, _library: library, _dir: dir }))
+        let enumerations = enumerations.unwrap_or_default();
+        Ok(Arc::new(Fmu { path: path.to_path_buf(), info, api, enumerations, resource_uri, _library: library, _dir: dir }))
     }
 
     /// The `.fmu` file this was loaded from.
@@ -181,10 +219,22 @@ impl Fmu {
         &self.info
     }
     /// The resolved functions.
-    pub fn api(&self) -> &Fmi2Api {
+    pub fn api(&self) -> &Api {
         &self.api
     }
-    /// `fmuResourceLocation` passed to fmi2Instantiate (`file:///.../resources`).
+    /// The FMI version of its modelDescription: `"2.0"` or `"3.0"`.
+    pub fn fmi_version(&self) -> &'static str {
+        match self.api {
+            Api::V2(_) => "2.0",
+            Api::V3(_) => "3.0",
+        }
+    }
+    /// FMI 3.0: the value references of its Enumeration variables (empty for FMI 2.0).
+    pub fn enumerations(&self) -> &[u32] {
+        &self.enumerations
+    }
+    /// `fmuResourceLocation` passed to fmi2Instantiate (`file:///.../resources`), or the
+    /// `resourcePath` passed to fmi3InstantiateCoSimulation (`/.../resources/`).
     pub fn resource_uri(&self) -> &str {
         &self.resource_uri
     }
@@ -219,7 +269,7 @@ fn check_elf(path: &Path) -> std::result::Result<(), String> {
 pub fn read_model_info(path: &Path) -> Result<ModelInfo> {
     let limits = Limits::from_env().map_err(|reason| Error::Unpack { path: path.to_path_buf(), reason })?;
     let xml = read_model_description(path, &mut open_zip(path)?, &limits)?;
-    model_info_of(path, xml)
+    model_info_of(path, xml).map(|(info, _)| info)
 }
 
 fn open_zip(path: &Path) -> Result<zip::ZipArchive<std::io::BufReader<std::fs::File>>> {
@@ -234,23 +284,28 @@ fn read_model_description<R: std::io::Read + std::io::Seek>(path: &Path, zip: &m
         .map_err(|reason| Error::ModelDescription { fmu: path.to_path_buf(), reason })
 }
 
-/// The modelDescription's bytes (None: absent) as a [`ModelInfo`], FMI 2.0 only.
-fn model_info_of(path: &Path, bytes: Option<Vec<u8>>) -> Result<ModelInfo> {
+/// The modelDescription's bytes (None: absent) as a [`ModelInfo`], FMI 2.0 or 3.0; for FMI
+/// 3.0 also the value references of its Enumerations (`Some`, possibly empty).
+fn model_info_of(path: &Path, bytes: Option<Vec<u8>>) -> Result<(ModelInfo, Option<Vec<u32>>)> {
     let md_err = |reason: String| Error::ModelDescription { fmu: path.to_path_buf(), reason };
     let xml = match bytes {
         Some(bytes) => String::from_utf8(bytes).map_err(|_| md_err("it is not UTF-8 text".into()))?,
         None => return Err(md_err("the archive has no modelDescription.xml at its root".into())),
     };
-    if let Some(v) = fmi2_spec::md::fmi_version(&xml).filter(|v| !v.trim().starts_with("2.")) {
-        let v = unpack::clip(&v);
-        return Err(md_err(if v.trim().starts_with('3') {
-            format!("this is an FMI 3.0 FMU (fmiVersion=\"{v}\"); this importer reads FMI 2.0 Co-Simulation FMUs")
-        } else {
-            format!("fmiVersion is \"{v}\"; this importer reads FMI 2.0 Co-Simulation FMUs")
-        }));
+    match fmi2_spec::md::fmi_version(&xml) {
+        Some(v) if v.trim().starts_with("3.") => {
+            let (info, enumerations) = crate::fmi3::md::model_info(&xml).map_err(md_err)?;
+            Ok((info, Some(enumerations)))
+        }
+        Some(v) if !v.trim().starts_with("2.") => {
+            let v = unpack::clip(&v);
+            Err(md_err(format!("fmiVersion is \"{v}\"; this importer reads FMI 2.0 and FMI 3.0 Co-Simulation FMUs")))
+        }
+        _ => {
+            let md = fmi2_spec::md::parse(&xml).map_err(md_err)?;
+            Ok((ModelInfo::from_model_description(&md).map_err(md_err)?, None))
+        }
     }
-    let md = fmi2_spec::md::parse(&xml).map_err(md_err)?;
-    ModelInfo::from_model_description(&md).map_err(md_err)
 }
 
 /// `file://` URI of an absolute path, percent-encoding what RFC 3986 does not allow raw.
@@ -313,12 +368,20 @@ mod tests {
     }
 
     #[test]
-    fn an_fmi3_fmu_is_named_as_such() {
-        let xml = br#"<?xml version="1.0"?><fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="{x}"><CoSimulation modelIdentifier="m"/></fmiModelDescription>"#;
+    fn an_fmi1_fmu_is_named_as_such() {
+        let xml = br#"<?xml version="1.0"?><fmiModelDescription fmiVersion="1.0" modelName="m" guid="{x}"/>"#;
         let (_d, p) = zip_with(&[("modelDescription.xml", xml)]);
         let msg = Fmu::open(&p).unwrap_err().to_string();
-        assert!(msg.contains("this is an FMI 3.0 FMU (fmiVersion=\"3.0\"); this importer reads FMI 2.0"), "{msg}");
-        assert!(!msg.contains("guid"), "{msg}");
+        assert!(msg.contains("fmiVersion is \"1.0\"; this importer reads FMI 2.0 and FMI 3.0 Co-Simulation FMUs"), "{msg}");
+    }
+
+    #[test]
+    fn an_fmi3_fmu_without_its_platform_tuple_is_reported() {
+        let xml = fmi3_export::md::draft::<fmu_bike::fmu::BikeFmu>();
+        let (_d, p) = zip_with(&[("modelDescription.xml", xml.as_bytes()), ("binaries/linux64/fes_bike.so", b"")]);
+        let msg = Fmu::open(&p).unwrap_err().to_string();
+        assert!(msg.contains(&format!("no binary for this platform ({PLATFORM3})")), "{msg}");
+        assert!(msg.contains("it has binaries for linux64 only"), "{msg}");
     }
 
     #[test]

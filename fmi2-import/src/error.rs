@@ -67,7 +67,7 @@ pub enum Error {
     LoadLibrary { fmu: PathBuf, library: String, reason: String },
 
     /// A required `fmi2*` function is not exported by the shared library.
-    #[error("{}: the shared library `{library}` does not export `{symbol}`, which an FMI 2.0 Co-Simulation FMU must provide ({reason})", fmu.display())]
+    #[error("{}: the shared library `{library}` does not export `{symbol}`, which an FMI {} Co-Simulation FMU must provide ({reason})", fmu.display(), if symbol.starts_with("fmi3") { "3.0" } else { "2.0" })]
     MissingSymbol { fmu: PathBuf, library: String, symbol: &'static str, reason: String },
 
     /// `modelDescription.xml` is missing, not XML, or not an FMI 2.0 Co-Simulation description.
@@ -96,7 +96,7 @@ pub enum Error {
     WorkerDied { fmu: PathBuf, instance: String, function: &'static str, time: Option<f64>, how: String },
 
     /// An FMU call returned fmi2Error, fmi2Fatal, fmi2Discard or fmi2Pending.
-    #[error("instance '{instance}': {function} returned {}{}{log}", status_name(*status as i32), time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
+    #[error("instance '{instance}': {function} returned {}{}{log}", if function.starts_with("fmi3") { fmi3_spec::c::status_name(*status as i32) } else { status_name(*status as i32) }, time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
     FmuCall { instance: String, function: &'static str, status: Status, time: Option<f64>, log: LogLines },
 }
 

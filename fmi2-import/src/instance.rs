@@ -2,7 +2,9 @@
 //! [`Fmu::instantiate`], which makes it.
 
 use crate::api::c_text;
-use crate::archive::Fmu;
+use crate::api::Fmi2Api;
+use crate::archive::{Api, Fmu};
+use crate::fmi3::Fmi3Instance;
 use crate::error::{Error, LogLines, Result};
 use crate::log::{take_lines, LogBuffer, LogLine, SharedLog};
 use crate::slave::{check, Slave};
@@ -54,7 +56,7 @@ unsafe extern "C" fn logger(
             fmt
         };
         if let Ok(mut l) = log.lock() {
-            l.push(LogLine { status, category: c_text(category), message });
+            l.push(LogLine { status, category: c_text(category), message, fmi3: false });
         }
     }));
 }
@@ -74,9 +76,123 @@ pub(crate) fn logger_ptr() -> Fmi2CallbackLogger {
     Some(unsafe { std::mem::transmute::<FixedLogger, unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...)>(f) })
 }
 
-/// One FMU instance (an `fmi2Component`).
-pub struct FmuInstance {
+/// One instance of an imported FMU, FMI 2.0 ([`Fmi2Instance`]) or FMI 3.0
+/// ([`Fmi3Instance`]), as the master drives it ([`Slave`]).
+pub enum FmuInstance {
+    V2(Fmi2Instance),
+    V3(Fmi3Instance),
+}
+
+/// `self` as the instance of its version.
+macro_rules! each {
+    ($self:ident, $i:ident => $e:expr) => {
+        match $self {
+            FmuInstance::V2($i) => $e,
+            FmuInstance::V3($i) => $e,
+        }
+    };
+}
+
+impl FmuInstance {
+    /// A new instance of `fmu`, of its FMI version.
+    pub fn new(fmu: Arc<Fmu>, name: &str) -> Result<Self> {
+        match *fmu.api() {
+            Api::V2(api) => Fmi2Instance::new(fmu, api, name).map(FmuInstance::V2),
+            Api::V3(api) => {
+                let enumerations = fmu.enumerations().to_vec();
+                Fmi3Instance::new(fmu, api, name, enumerations).map(FmuInstance::V3)
+            }
+        }
+    }
+
+    /// The FMU this is an instance of.
+    pub fn fmu(&self) -> &Arc<Fmu> {
+        each!(self, i => i.fmu())
+    }
+
+    /// `fmi2SetDebugLogging` / `fmi3SetDebugLogging` for all categories.
+    pub fn set_debug_logging(&mut self, on: bool) -> Result<Status> {
+        each!(self, i => i.set_debug_logging(on))
+    }
+
+    /// `fmi2GetTypesPlatform` (FMI 2.0 requires "default"); `None` for FMI 3.0, which has no
+    /// such function.
+    pub fn types_platform(&self) -> Option<String> {
+        match self {
+            FmuInstance::V2(i) => Some(i.types_platform()),
+            FmuInstance::V3(_) => None,
+        }
+    }
+}
+
+impl Slave for FmuInstance {
+    fn instance_name(&self) -> &str {
+        each!(self, i => i.instance_name())
+    }
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<Status> {
+        each!(self, i => i.setup_experiment(start_time, stop_time))
+    }
+    fn enter_initialization_mode(&mut self) -> Result<Status> {
+        each!(self, i => i.enter_initialization_mode())
+    }
+    fn exit_initialization_mode(&mut self) -> Result<Status> {
+        each!(self, i => i.exit_initialization_mode())
+    }
+    #[inline]
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status> {
+        each!(self, i => i.set_real(vrs, values))
+    }
+    #[inline]
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status> {
+        each!(self, i => i.set_integer(vrs, values))
+    }
+    #[inline]
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status> {
+        each!(self, i => i.set_boolean(vrs, values))
+    }
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status> {
+        each!(self, i => i.set_string(vrs, values))
+    }
+    #[inline]
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
+        each!(self, i => i.get_real(vrs, out))
+    }
+    #[inline]
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status> {
+        each!(self, i => i.get_integer(vrs, out))
+    }
+    #[inline]
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status> {
+        each!(self, i => i.get_boolean(vrs, out))
+    }
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
+        each!(self, i => i.do_step(t, h))
+    }
+    fn get_string(&mut self, vrs: &[u32], out: &mut Vec<String>) -> Result<Status> {
+        each!(self, i => i.get_string(vrs, out))
+    }
+    fn terminated(&mut self) -> Result<bool> {
+        each!(self, i => i.terminated())
+    }
+    fn last_successful_time(&mut self) -> Result<f64> {
+        each!(self, i => i.last_successful_time())
+    }
+    fn reset(&mut self) -> Result<Status> {
+        each!(self, i => i.reset())
+    }
+    fn terminate(&mut self) -> Result<Status> {
+        each!(self, i => i.terminate())
+    }
+    fn take_log(&mut self) -> Vec<LogLine> {
+        each!(self, i => i.take_log())
+    }
+}
+
+/// One FMI 2.0 instance (an `fmi2Component`).
+pub struct Fmi2Instance {
     fmu: Arc<Fmu>,
+    api: Fmi2Api,
     component: *mut c_void,
     name: String,
     log: SharedLog,
@@ -88,7 +204,7 @@ pub struct FmuInstance {
 
 // SAFETY: the component is used from one thread at a time (`&mut self` methods); the FMUs
 // share no global state between instances.
-unsafe impl Send for FmuInstance {}
+unsafe impl Send for Fmi2Instance {}
 
 impl Fmu {
     /// A new instance of this FMU ([`FmuInstance::new`]).
@@ -97,10 +213,10 @@ impl Fmu {
     }
 }
 
-impl FmuInstance {
+impl Fmi2Instance {
     /// `fmi2Instantiate` (Co-Simulation, not visible, logging of informational messages off:
     /// warnings and errors are still logged).
-    pub fn new(fmu: Arc<Fmu>, name: &str) -> Result<Self> {
+    pub fn new(fmu: Arc<Fmu>, api: Fmi2Api, name: &str) -> Result<Self> {
         let log: SharedLog = Arc::new(std::sync::Mutex::new(LogBuffer::default()));
         let callbacks = Box::new(Fmi2CallbackFunctions {
             logger: logger_ptr(),
@@ -114,7 +230,7 @@ impl FmuInstance {
         let res = cstring(fmu.resource_uri());
         // SAFETY: valid C strings and callbacks that outlive the instance.
         let component = unsafe {
-            (fmu.api().instantiate)(
+            (api.instantiate)(
                 c_name.as_ptr(),
                 FMI2_COSIMULATION,
                 guid.as_ptr(),
@@ -138,7 +254,7 @@ impl FmuInstance {
                 Error::Instantiate { fmu: fmu.path().to_path_buf(), instance: name.to_string(), log: lines }
             });
         }
-        Ok(FmuInstance { fmu, component, name: name.to_string(), log, _callbacks: callbacks, bool_buf: Vec::new() })
+        Ok(Fmi2Instance { fmu, api, component, name: name.to_string(), log, _callbacks: callbacks, bool_buf: Vec::new() })
     }
 
     /// The FMU this is an instance of.
@@ -190,7 +306,7 @@ fn len_check(name: &str, function: &'static str, a: usize, b: usize) -> Result<(
     Ok(())
 }
 
-impl Slave for FmuInstance {
+impl Slave for Fmi2Instance {
     fn instance_name(&self) -> &str {
         &self.name
     }
@@ -199,7 +315,7 @@ impl Slave for FmuInstance {
         // SAFETY (all calls below): `component` is a live instance of this library, slices are
         // valid for the lengths passed.
         let s = unsafe {
-            (self.fmu.api().setup_experiment)(
+            (self.api.setup_experiment)(
                 self.component,
                 FMI2_FALSE,
                 0.0,
@@ -211,11 +327,11 @@ impl Slave for FmuInstance {
         self.status(s, "fmi2SetupExperiment", None)
     }
     fn enter_initialization_mode(&mut self) -> Result<Status> {
-        let s = unsafe { (self.fmu.api().enter_initialization_mode)(self.component) };
+        let s = unsafe { (self.api.enter_initialization_mode)(self.component) };
         self.status(s, "fmi2EnterInitializationMode", None)
     }
     fn exit_initialization_mode(&mut self) -> Result<Status> {
-        let s = unsafe { (self.fmu.api().exit_initialization_mode)(self.component) };
+        let s = unsafe { (self.api.exit_initialization_mode)(self.component) };
         self.status(s, "fmi2ExitInitializationMode", None)
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status> {
@@ -223,7 +339,7 @@ impl Slave for FmuInstance {
         if vrs.is_empty() {
             return Ok(Status::Ok);
         }
-        let s = unsafe { (self.fmu.api().set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let s = unsafe { (self.api.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.status(s, "fmi2SetReal", None)
     }
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status> {
@@ -231,7 +347,7 @@ impl Slave for FmuInstance {
         if vrs.is_empty() {
             return Ok(Status::Ok);
         }
-        let s = unsafe { (self.fmu.api().set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let s = unsafe { (self.api.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.status(s, "fmi2SetInteger", None)
     }
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status> {
@@ -244,7 +360,7 @@ impl Slave for FmuInstance {
             *b = if v { FMI2_TRUE } else { FMI2_FALSE };
         }
         let ptr = buf.as_ptr();
-        let s = unsafe { (self.fmu.api().set_boolean)(self.component, vrs.as_ptr(), vrs.len(), ptr) };
+        let s = unsafe { (self.api.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), ptr) };
         self.status(s, "fmi2SetBoolean", None)
     }
     fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status> {
@@ -254,7 +370,7 @@ impl Slave for FmuInstance {
         }
         let owned: Vec<CString> = values.iter().map(|v| cstring(v)).collect();
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
-        let s = unsafe { (self.fmu.api().set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) };
+        let s = unsafe { (self.api.set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) };
         self.status(s, "fmi2SetString", None)
     }
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<Status> {
@@ -262,7 +378,7 @@ impl Slave for FmuInstance {
         if vrs.is_empty() {
             return Ok(Status::Ok);
         }
-        let s = unsafe { (self.fmu.api().get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let s = unsafe { (self.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         self.status(s, "fmi2GetReal", None)
     }
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<Status> {
@@ -270,7 +386,7 @@ impl Slave for FmuInstance {
         if vrs.is_empty() {
             return Ok(Status::Ok);
         }
-        let s = unsafe { (self.fmu.api().get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let s = unsafe { (self.api.get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         self.status(s, "fmi2GetInteger", None)
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<Status> {
@@ -279,7 +395,7 @@ impl Slave for FmuInstance {
             return Ok(Status::Ok);
         }
         let component = self.component;
-        let f = self.fmu.api().get_boolean;
+        let f = self.api.get_boolean;
         let buf = self.bool_scratch(out.len());
         let s = unsafe { f(component, vrs.as_ptr(), vrs.len(), buf.as_mut_ptr()) };
         for (o, &b) in out.iter_mut().zip(buf.iter()) {
@@ -288,7 +404,7 @@ impl Slave for FmuInstance {
         self.status(s, "fmi2GetBoolean", None)
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<Status> {
-        let s = unsafe { (self.fmu.api().do_step)(self.component, t, h, FMI2_TRUE) };
+        let s = unsafe { (self.api.do_step)(self.component, t, h, FMI2_TRUE) };
         if s == 0 {
             return Ok(Status::Ok);
         }
@@ -296,7 +412,7 @@ impl Slave for FmuInstance {
     }
     fn get_string(&mut self, vrs: &[u32], out: &mut Vec<String>) -> Result<Status> {
         let mut ptrs = vec![std::ptr::null::<c_char>(); vrs.len()];
-        let s = unsafe { (self.fmu.api().get_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr()) };
+        let s = unsafe { (self.api.get_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr()) };
         let st = self.status(s, "fmi2GetString", None)?;
         out.clear();
         out.extend(ptrs.iter().map(|&p| unsafe { c_text(p) }));
@@ -304,22 +420,22 @@ impl Slave for FmuInstance {
     }
     fn terminated(&mut self) -> Result<bool> {
         let mut v: c_int = FMI2_FALSE;
-        let s = unsafe { (self.fmu.api().get_boolean_status)(self.component, fmi2_spec::c::FMI2_TERMINATED, &mut v) };
+        let s = unsafe { (self.api.get_boolean_status)(self.component, fmi2_spec::c::FMI2_TERMINATED, &mut v) };
         self.status(s, "fmi2GetBooleanStatus", None)?;
         Ok(v != FMI2_FALSE)
     }
     fn last_successful_time(&mut self) -> Result<f64> {
         let mut t = f64::NAN;
-        let s = unsafe { (self.fmu.api().get_real_status)(self.component, fmi2_spec::c::FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        let s = unsafe { (self.api.get_real_status)(self.component, fmi2_spec::c::FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
         self.status(s, "fmi2GetRealStatus", None)?;
         Ok(t)
     }
     fn reset(&mut self) -> Result<Status> {
-        let s = unsafe { (self.fmu.api().reset)(self.component) };
+        let s = unsafe { (self.api.reset)(self.component) };
         self.status(s, "fmi2Reset", None)
     }
     fn terminate(&mut self) -> Result<Status> {
-        let s = unsafe { (self.fmu.api().terminate)(self.component) };
+        let s = unsafe { (self.api.terminate)(self.component) };
         self.status(s, "fmi2Terminate", None)
     }
     fn take_log(&mut self) -> Vec<LogLine> {
@@ -327,24 +443,24 @@ impl Slave for FmuInstance {
     }
 }
 
-impl FmuInstance {
+impl Fmi2Instance {
     /// `fmi2SetDebugLogging` for all categories.
     pub fn set_debug_logging(&mut self, on: bool) -> Result<Status> {
         let s = unsafe {
-            (self.fmu.api().set_debug_logging)(self.component, if on { FMI2_TRUE } else { FMI2_FALSE }, 0, std::ptr::null())
+            (self.api.set_debug_logging)(self.component, if on { FMI2_TRUE } else { FMI2_FALSE }, 0, std::ptr::null())
         };
         self.status(s, "fmi2SetDebugLogging", None)
     }
 
     /// Whether the FMU's platform string is "default" (as FMI 2.0 requires).
     pub fn types_platform(&self) -> String {
-        unsafe { c_text((self.fmu.api().get_types_platform)()) }
+        unsafe { c_text((self.api.get_types_platform)()) }
     }
 }
 
-impl Drop for FmuInstance {
+impl Drop for Fmi2Instance {
     fn drop(&mut self) {
         // SAFETY: the component was returned by fmi2Instantiate and is freed exactly once.
-        unsafe { (self.fmu.api().free_instance)(self.component) };
+        unsafe { (self.api.free_instance)(self.component) };
     }
 }

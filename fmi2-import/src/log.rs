@@ -9,15 +9,18 @@ use std::sync::{Arc, Mutex};
 /// One log message of an instance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LogLine {
-    /// The `fmi2Status` the FMU logged with.
+    /// The `fmi2Status` (`fmi3Status`) the FMU logged with.
     pub status: i32,
     pub category: String,
     pub message: String,
+    /// Logged by an FMI 3.0 FMU: the status is named `fmi3...`.
+    pub fmi3: bool,
 }
 
 impl std::fmt::Display for LogLine {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "[{}] {}: {}", status_name(self.status), self.category, self.message)
+        let status = if self.fmi3 { fmi3_spec::c::status_name(self.status) } else { status_name(self.status) };
+        write!(f, "[{status}] {}: {}", self.category, self.message)
     }
 }
 
@@ -48,6 +51,7 @@ impl LogBuffer {
                 status: 0,
                 category: "importer".into(),
                 message: format!("({} earlier log lines dropped)", self.dropped),
+                fmi3: false,
             });
             self.dropped = 0;
         }
@@ -76,7 +80,7 @@ mod tests {
     fn the_buffer_is_bounded_and_says_what_it_dropped() {
         let mut b = LogBuffer::default();
         for k in 0..LOG_CAPACITY + 5 {
-            b.push(LogLine { status: 1, category: "c".into(), message: k.to_string() });
+            b.push(LogLine { status: 1, category: "c".into(), message: k.to_string(), fmi3: false });
         }
         let lines = b.take();
         assert_eq!(lines.len(), LOG_CAPACITY + 1);

@@ -111,8 +111,10 @@ impl ModelInfo {
     /// From a parsed modelDescription.xml. Fails (with a message naming the variable) on a
     /// variable without a type element or with an unknown causality/variability.
     pub fn from_model_description(md: &ModelDescription) -> Result<Self, String> {
-        if md.fmi_version.trim() != "2.0" {
-            return Err(format!("fmiVersion is \"{}\", this importer reads FMI 2.0", md.fmi_version));
+        // 3.x: an FMI 3.0 description translated by `crate::fmi3::md`.
+        let v = md.fmi_version.trim();
+        if v != "2.0" && !v.starts_with("3.") {
+            return Err(format!("fmiVersion is \"{}\", this importer reads FMI 2.0 and 3.0", md.fmi_version));
         }
         let Some(cs) = &md.co_simulation else {
             return Err("it has no <CoSimulation> element (not a Co-Simulation FMU)".into());

@@ -106,7 +106,7 @@ pub fn worker_program() -> std::result::Result<PathBuf, String> {
 
 /// Probe `library` (the extracted `rel` of `fmu`) in a child process unless probing is off
 /// or this `.fmu` was probed already ([`crate::probe`]).
-pub(crate) fn before_load(fmu: &Path, library: &Path, rel: &str, guid: &str, resource_uri: &str) -> Result<()> {
+pub(crate) fn before_load(fmu: &Path, library: &Path, rel: &str, guid: &str, resource_uri: &str, fmi3: bool) -> Result<()> {
     if !enabled() {
         return Ok(());
     }
@@ -120,7 +120,7 @@ pub(crate) fn before_load(fmu: &Path, library: &Path, rel: &str, guid: &str, res
         .map_err(|m| Error::Worker { fmu: fmu.to_path_buf(), message: format!("cannot probe its library `{rel}`: {m}; or {HINT}") })?;
     let fail = |how: String| Error::ProbeFailed { fmu: fmu.to_path_buf(), library: rel.to_string(), how, hint: HINT };
     let mut child = Command::new(&program)
-        .arg("probe")
+        .arg(if fmi3 { "probe3" } else { "probe" })
         .arg(library)
         .arg(guid)
         .arg(resource_uri)
@@ -253,6 +253,17 @@ pub(crate) fn seconds(d: Duration) -> String {
 /// load, resolve, `fmi2GetVersion`, `fmi2GetTypesPlatform`, instantiate once and free; the
 /// exit code for the master ([`PROBE_OK`], [`PROBE_REFUSED`]).
 pub fn child_main(library: &Path, guid: &str, resource_uri: &str) -> i32 {
+    child_probe(library, guid, resource_uri, false)
+}
+
+/// The probe of an FMI 3.0 library, in the child (`fescycle-fmu-worker probe3 <library>
+/// <instantiationToken> <resource-path>`): load, resolve, `fmi3GetVersion`,
+/// `fmi3InstantiateCoSimulation` once and free.
+pub fn child_main3(library: &Path, token: &str, resource_path: &str) -> i32 {
+    child_probe(library, token, resource_path, true)
+}
+
+fn child_probe(library: &Path, guid: &str, resource_uri: &str, fmi3: bool) -> i32 {
     use fmi2_spec::c::{Fmi2CallbackFunctions, FMI2_COSIMULATION, FMI2_FALSE};
     use std::ffi::{c_void, CString};
     use std::io::Write;
@@ -270,6 +281,11 @@ pub fn child_main(library: &Path, guid: &str, resource_uri: &str) -> i32 {
             return PROBE_REFUSED;
         }
     };
+    if fmi3 {
+        let code = crate::fmi3::probe_loaded(&lib, library, guid, resource_uri);
+        drop(lib);
+        return code;
+    }
     // SAFETY: an FMI 2.0 binary by the archive's claim; a wrong signature crashes only here.
     let Ok(api) = (unsafe { Fmi2Api::resolve(&lib, library, "") }) else {
         return PROBE_NO_SYMBOL;

@@ -100,7 +100,7 @@ fn instances_through_the_c_api_equal_the_model_in_rust_and_are_independent() {
     assert_eq!(fmu.info().model_identifier, "fes_bike");
     let mut a = fmu.instantiate("a").unwrap();
     let mut b = fmu.instantiate("b").unwrap();
-    assert_eq!(a.types_platform(), "default");
+    assert_eq!(a.types_platform().as_deref(), Some("default"));
     // Interleave two instances with different parameters: each equals a solo run.
     let ra = drive(&mut a, 0.70);
     let rb = drive(&mut b, 0.68);

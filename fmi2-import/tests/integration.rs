@@ -6,4 +6,5 @@ mod common;
 
 mod archive_confined;
 mod fmu_robustness;
+mod fmi3;
 mod import;

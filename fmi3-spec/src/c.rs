@@ -57,6 +57,18 @@ pub const FMI3_DISCARD: Fmi3Status = 2;
 pub const FMI3_ERROR: Fmi3Status = 3;
 pub const FMI3_FATAL: Fmi3Status = 4;
 
+/// The name the standard gives a status value (`fmi3OK`, `fmi3Warning`, ...).
+pub fn status_name(s: Fmi3Status) -> &'static str {
+    match s {
+        FMI3_OK => "fmi3OK",
+        FMI3_WARNING => "fmi3Warning",
+        FMI3_DISCARD => "fmi3Discard",
+        FMI3_ERROR => "fmi3Error",
+        FMI3_FATAL => "fmi3Fatal",
+        _ => "an unknown fmi3Status",
+    }
+}
+
 /// `fmi3LogMessageCallback(instanceEnvironment, status, category, message)`: unlike FMI 2.0's
 /// logger it is not variadic, the message is the text.
 pub type Fmi3LogMessageCallback =

@@ -406,7 +406,7 @@ impl Slave for RemoteInstance {
     }
     fn take_log(&mut self) -> Vec<LogLine> {
         match self.call(&Request::TakeLog, "fmi2GetBooleanStatus", None) {
-            Ok(Response::Log(lines)) => lines.into_iter().map(|(status, category, message)| LogLine { status, category, message }).collect(),
+            Ok(Response::Log(lines)) => lines.into_iter().map(|(status, category, message)| LogLine { status, category, message, fmi3: false }).collect(),
             _ => Vec::new(),
         }
     }

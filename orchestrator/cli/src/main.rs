@@ -17,10 +17,11 @@ use std::process::ExitCode;
     long_about = "FES-cycling co-simulation master.\n\n\
 A scenario file (TOML) names FMU instances, their parameters, the connections between them, \
 input tables, the communication step, the stop time, the master algorithm and what to record. \
-`fescycle run` loads the FMUs (FMI 2.0 Co-Simulation), steps them at a fixed communication step \
+`fescycle run` loads the FMUs (FMI 2.0 or FMI 3.0 Co-Simulation), steps them at a fixed communication step \
 and streams the recorded variables to a CSV file, with a JSON summary (status, timing, final values and the metrics of the thesis: cadence and knee tracking errors, pulse width, clutch engagement frequency, powers, efficiency, fitness) at the end.\n\n\
 FMUs are looked up next to the scenario file, then in --fmu-dir, $FES_FMU_DIR, or \
-<workspace>/target/fmu (built by `cargo xtask package`).\n\n\
+<workspace>/target/fmu (built by `cargo xtask package`; the FMI 3.0 archives of the same FMUs are in \
+<workspace>/target/fmu3: `--fmu-dir target/fmu3`).\n\n\
 See orchestrator/scenarios/example.toml for a commented scenario file. `run` and `validate` \
 also take an SSP 1.0 system (an .ssp archive, its unpacked directory or its .ssd file), such as \
 `fescycle export-ssp` writes."

@@ -24,7 +24,7 @@ impl<M: Model> Linked<M> {
         let sink_log = log.clone();
         let sink = LogSink::Callback(Box::new(move |status: Status, category: &str, message: &str| {
             if let Ok(mut l) = sink_log.lock() {
-                l.push(LogLine { status: status as i32, category: category.to_string(), message: message.to_string() });
+                l.push(LogLine { status: status as i32, category: category.to_string(), message: message.to_string(), fmi3: false });
             }
         }));
         Linked { inst: Instance::with_sink(name, None, sink, false), log, name: name.to_string() }

@@ -33,11 +33,22 @@ fn every_shipped_scenario_has_a_recorded_digest() {
 
 #[test]
 fn shipped_results_are_byte_identical_to_the_recorded_digests() {
+    same_digests(common::fmu_dir(), "");
+}
+
+/// The FMI 3.0 archives (`target/fmu3`) give every shipped scenario the results of the FMI
+/// 2.0 ones, byte for byte (issue 28).
+#[test]
+fn shipped_results_on_the_fmi3_fmus_are_the_recorded_digests() {
+    same_digests(common::fmu3_dir(), " (FMI 3.0 FMUs)");
+}
+
+fn same_digests(fmu_dir: std::path::PathBuf, what: &str) {
     let dir = tempfile::tempdir().unwrap();
     let mut changed = Vec::new();
     for (name, digest) in committed() {
         let s = Scenario::from_file(&fescycle::paths::find_scenario(&name).unwrap()).unwrap();
-        let opts = RunOptions { out_dir: dir.path().join(&name), build: BuildOptions { fmu_dir: common::fmu_dir(), monolithic: false, metrics: true } };
+        let opts = RunOptions { out_dir: dir.path().join(&name), build: BuildOptions { fmu_dir: fmu_dir.clone(), monolithic: false, metrics: true } };
         let out = run(&s, &opts, None, &()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let bytes = std::fs::read(&out.csv).unwrap();
         let now = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect::<String>();
@@ -47,7 +58,7 @@ fn shipped_results_are_byte_identical_to_the_recorded_digests() {
     }
     assert!(
         changed.is_empty(),
-        "results.csv changed for:\n  {}\nIf the change is intended, run `cargo xtask digests` and commit orchestrator/scenarios/results.sha256",
+        "results.csv{what} changed for:\n  {}\nIf the change is intended, run `cargo xtask digests` and commit orchestrator/scenarios/results.sha256",
         changed.join("\n  ")
     );
 }

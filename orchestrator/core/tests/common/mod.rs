@@ -21,6 +21,20 @@ pub fn fmu_dir() -> PathBuf {
     dir
 }
 
+/// The FMI 3.0 archives ($FES_FMU3_DIR, else the FMI 2.0 folder's name with "3":
+/// target/fmu3). Panics (the test fails) when they are missing.
+pub fn fmu3_dir() -> PathBuf {
+    let dir = std::env::var_os("FES_FMU3_DIR").map(PathBuf::from).unwrap_or_else(|| {
+        let d = fmu_dir();
+        let name = d.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        d.with_file_name(format!("{name}3"))
+    });
+    for f in ["fes_bike.fmu", "fes_muscle.fmu", "fes_controller.fmu"] {
+        assert!(dir.join(f).is_file(), "{} is missing: run `cargo xtask package`, or set FES_FMU3_DIR", dir.join(f).display());
+    }
+    dir
+}
+
 /// The packaged test FMUs' directory ($FES_TEST_FMU_DIR or <workspace>/target/fmu-test).
 /// Panics (the test fails) when feature_probe.fmu is missing.
 pub fn test_fmu_dir() -> PathBuf {
