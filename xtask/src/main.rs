@@ -15,6 +15,7 @@
 //! - `run`: the main job: package the FMUs if needed, then `fescycle run` a scenario
 //!   (default: the chapter 4.5.2 flywheel cadence control).
 
+mod compat;
 mod package;
 mod platforms;
 mod reference;
@@ -93,6 +94,18 @@ enum Command {
         windows_master: bool,
         /// Write the findings between the README's `<!-- results:platforms -->` markers of
         /// this file (through `fescycle results --section`).
+        #[arg(long, value_name = "README")]
+        write: Option<PathBuf>,
+    },
+    /// Write the FMI cross-check layout of every FMU and FMI version into target/compat
+    /// ({Model}.fmu, _ref.csv, _in.csv, _ref.opt, ReadMe.txt per platform) and the verdicts of
+    /// the importers that ran them (FMPy, libcosim for FMI 2.0, fescycle); needs `cargo xtask
+    /// package` first.
+    Compat {
+        /// Output directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also write the verdict table between the README's `<!-- results:compat -->` markers.
         #[arg(long, value_name = "README")]
         write: Option<PathBuf>,
     },
@@ -175,6 +188,7 @@ fn main() -> ExitCode {
         }),
         Command::Run { scenario, rest } => run_scenario(&scenario, &rest),
         Command::TestPlatforms { windows_master, write } => test_platforms(windows_master, write.as_deref()),
+        Command::Compat { out, write } => compat::run(&out.map(|o| root().join(o)).unwrap_or_else(compat::default_out), write.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -229,20 +243,29 @@ fn test_platforms(windows_master: bool, write: Option<&std::path::Path>) -> Resu
     eprintln!("==> platform tests passed");
     if let Some(readme) = write {
         let text = outcomes.iter().map(|o| o.1.markdown.as_str()).collect::<Vec<_>>().join("\n");
-        let file = target_dir().join("platform-test").join("readme-section.md");
-        std::fs::write(&file, text).map_err(|e| format!("cannot write {}: {e}", file.display()))?;
-        let section = format!("platforms={}", file.display());
-        let ok = std::process::Command::new(fescycle_exe())
-            .current_dir(root())
-            .args(["results", "--write"])
-            .arg(readme)
-            .args(["--section", &section])
-            .status()
-            .map_err(|e| format!("cannot run {}: {e}", fescycle_exe().display()))?
-            .success();
-        if !ok {
-            return Err(format!("fescycle results --write {} --section {section} failed", readme.display()));
-        }
+        write_readme_section(readme, "platforms", &text)?;
+    }
+    Ok(())
+}
+
+/// Replace the text between the README's `<!-- results:<name> -->` markers with `text`
+/// (through `fescycle results --section`, which owns the markers).
+pub fn write_readme_section(readme: &std::path::Path, name: &str, text: &str) -> Result<(), String> {
+    let dir = target_dir().join("readme-sections");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let file = dir.join(format!("{name}.md"));
+    std::fs::write(&file, text).map_err(|e| format!("cannot write {}: {e}", file.display()))?;
+    let section = format!("{name}={}", file.display());
+    let ok = std::process::Command::new(fescycle_exe())
+        .current_dir(root())
+        .args(["results", "--write"])
+        .arg(readme)
+        .args(["--section", &section])
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", fescycle_exe().display()))?
+        .success();
+    if !ok {
+        return Err(format!("fescycle results --write {} --section {section} failed", readme.display()));
     }
     Ok(())
 }

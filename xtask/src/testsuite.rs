@@ -16,8 +16,10 @@
 //!    compiler's own `stddef.h` directory added since the wheel ships no clang resource
 //!    headers. It compiles and runs beside steps 6 and 7 (which take no cargo lock and,
 //!    between waits, mostly one core) and its output is printed after them;
-//! 6. the Python tests in `tests/python` (FMPy and libcosim as independent importers and
-//!    masters);
+//! 6. `cargo xtask compat` (the FMI cross-check layout in `target/compat`, each FMU run by
+//!    FMPy, libcosim and fescycle), then the Python tests in `tests/python` (FMPy and libcosim
+//!    as independent importers and masters, FMI 2.0 and 3.0; `test_compat.py` checks the
+//!    layout against the FMUs);
 //! 7. `python/tests` against the installed wheel (runs and batches beside the command
 //!    line's, the Dask driver and the pymoo problem on a 2-worker LocalCluster, the Gymnasium
 //!    environments, the typed stubs, every Python block of the READMEs).
@@ -174,6 +176,20 @@ pub fn run(python_tests: bool, platforms: Platforms) -> Result<(), String> {
         let wheel = crate::wheel::build(&python, false).and_then(|whl| crate::wheel::install(&python, &whl));
         eprintln!("==> {CONFORMANCE}: started beside the Python tests, its output follows them");
         let conformance = std::thread::spawn(move || conformance.output());
+        // The FMI cross-check layout, which tests/python/test_compat.py checks against the FMUs.
+        eprintln!("==> cargo xtask compat (the FMI cross-check layout in target/compat)");
+        match crate::compat::write_layout(&python, &crate::compat::default_out()) {
+            Ok((md, true)) => eprint!("{md}"),
+            Ok((md, false)) => {
+                eprint!("{md}");
+                eprintln!("==> compat: an importer failed");
+                failures.push("compat");
+            }
+            Err(e) => {
+                eprintln!("==> compat: {e}");
+                failures.push("compat");
+            }
+        }
         let mut py = Command::new(&python);
         py.current_dir(root())
             .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
