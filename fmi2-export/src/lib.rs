@@ -1,4 +1,5 @@
-//! FMI 2.0 Co-Simulation export glue shared by `fes_bike`, `fes_muscle` and `fes_controller`.
+//! FMI 2.0 Co-Simulation export glue: a model written once in safe Rust becomes an FMU
+//! (and, with the crate `fmi3-export`, an FMI 3.0 one from the same declarations).
 //!
 //! A model crate implements [`Model`] ([`model`]: its variables, initialisation and step);
 //! this crate supplies everything FMI asks of an exporter:
@@ -18,7 +19,16 @@
 //! - [`md`]: drafting and checking the modelDescription XML against the Rust table.
 //!
 //! What every FMU built with it guarantees an importer: docs/design.md, section "FMI 2.0
-//! behaviour of the FMUs".
+//! behaviour of the FMUs" (of the workspace this crate comes from).
+//!
+//! # Example: a complete FMU
+//!
+//! Dahlquist's test equation, `examples/dahlquist.rs` of this crate: the whole model crate of
+//! an FMU exported as FMI 2.0 and FMI 3.0 Co-Simulation. Its workspace builds it as the crate
+//! `examples/dahlquist` (a `cdylib` with the `fmu` feature), packages both archives, and its
+//! tests validate and simulate them with FMPy against the closed form.
+//!
+#![doc = concat!("```rust,ignore\n", include_str!("../examples/dahlquist.rs"), "```")]
 
 pub mod blank;
 pub mod declare;

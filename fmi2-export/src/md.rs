@@ -152,12 +152,17 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
         .filter(|(_, v)| is_initial_unknown(v))
         .map(|(i, _)| i + 1)
         .collect();
-    let _ = writeln!(s, "    <Outputs>");
-    for i in &outputs {
-        let _ = writeln!(s, "      <Unknown index=\"{i}\"/>");
+    // fmi2ModelDescription.xsd: an <Outputs> or <InitialUnknowns> present holds at least one
+    // <Unknown>, so an empty list is left out.
+    if !outputs.is_empty() {
+        let _ = writeln!(s, "    <Outputs>");
+        for i in &outputs {
+            let _ = writeln!(s, "      <Unknown index=\"{i}\"/>");
+        }
+        let _ = writeln!(s, "    </Outputs>");
     }
-    let _ = writeln!(s, "    </Outputs>");
-    let _ = writeln!(s, "    <InitialUnknowns>");
+    if !initial.is_empty() {
+        let _ = writeln!(s, "    <InitialUnknowns>");
     for i in &initial {
         match initial_dependencies(M::VARIABLES, i - 1) {
             Some(d) => {
@@ -169,7 +174,8 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
             }
         }
     }
-    let _ = writeln!(s, "    </InitialUnknowns>");
+        let _ = writeln!(s, "    </InitialUnknowns>");
+    }
     let _ = writeln!(s, "  </ModelStructure>");
     let _ = writeln!(s, "</fmiModelDescription>");
     s

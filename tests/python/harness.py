@@ -434,10 +434,10 @@ def fmu3_dir() -> Path:
 
 
 def fmu3_file(fmu_id: str) -> Path:
-    """The FMI 3.0 archive of a shipped FMU (`feature_probe`: of the test FMU)."""
-    if fmu_id == "feature_probe":
-        d = probe_fmu_file().parent
-        path = d.with_name(d.name + "3") / "feature_probe.fmu"
+    """The FMI 3.0 archive of a shipped FMU (`feature_probe`, `dahlquist`: of a test FMU)."""
+    if fmu_id in ("feature_probe", "dahlquist"):
+        d = probe_fmu_file(fmu_id).parent
+        path = d.with_name(d.name + "3") / f"{fmu_id}.fmu"
     else:
         path = fmu3_dir() / f"{fmu_id}.fmu"
     return require_file(path, f"FMI 3.0 FMU {fmu_id}:", "run `cargo xtask package --tests`")

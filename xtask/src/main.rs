@@ -52,12 +52,17 @@ enum Command {
     /// Print a modelDescription.xml drafted from a model's Rust variable table (the committed
     /// files are exactly this draft; `--write` replaces modelDescriptions/<model>.xml with it).
     MdDraft {
-        /// fes_bike, fes_muscle, fes_controller or feature_probe (a test FMU).
+        /// fes_bike, fes_muscle, fes_controller, or a test FMU (feature_probe, dahlquist).
         model: String,
-        /// Write modelDescriptions/<model>.xml (tests/feature-probe/modelDescription.xml)
-        /// instead of printing.
+        /// Write modelDescriptions/<model>.xml (tests/feature-probe/modelDescription.xml,
+        /// examples/dahlquist/modelDescription.xml) instead of printing.
         #[arg(long)]
         write: bool,
+        /// The FMI 3.0 modelDescription (what `package` writes into target/fmu3); with
+        /// `--write`, into the folder of the FMI 2.0 file as modelDescription3.xml (test FMUs)
+        /// or modelDescriptions/fmi3/<model>.xml.
+        #[arg(long)]
+        fmi3: bool,
     },
     /// Regenerate modelDescriptions/<model>_ref.csv (each FMU's reference result).
     RefResults,
@@ -109,6 +114,14 @@ enum Command {
         #[arg(long, value_name = "README")]
         write: Option<PathBuf>,
     },
+    /// `cargo publish --dry-run` of the FMI crates (fmi2-spec, fmi3-spec, fmi2-export,
+    /// fmi3-export, fmi2-import), in dependency order; nothing is published. Without
+    /// `--verify` the archives are made and checked but not compiled (what `cargo xtask test`
+    /// runs); `--verify` also builds each from its archive (about a minute; `.ci/run`).
+    PublishCheck {
+        #[arg(long)]
+        verify: bool,
+    },
     /// Build the Python package `fescycle` as a wheel in target/wheels/ (maturin from the
     /// test venv, which is created if needed) and print its path; `--install` also installs
     /// it into that venv.
@@ -146,7 +159,7 @@ pub const FMUS: &[&str] = &["fes_bike", "fes_muscle", "fes_controller"];
 
 /// Test FMUs (built with the same glue, packaged into `target/fmu-test` by `cargo xtask
 /// test`): `tests/<id with dashes>/modelDescription.xml`.
-pub const TEST_FMUS: &[&str] = &["feature_probe"];
+pub const TEST_FMUS: &[&str] = &["feature_probe", "dahlquist"];
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -164,9 +177,12 @@ fn main() -> ExitCode {
                 println!("{}", f.display());
             }
         }),
-        Command::MdDraft { model, write } => md_draft(&model).and_then(|xml| {
+        Command::MdDraft { model, write, fmi3 } => md_draft_as(&model, if fmi3 { FmiVersion::V3 } else { FmiVersion::V2 }).and_then(|xml| {
             if write {
-                let path = package::model_description_path(&model);
+                let path = if fmi3 { package::fmi3_model_description_path(&model) } else { package::model_description_path(&model) };
+                if let Some(d) = path.parent() {
+                    std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+                }
                 std::fs::write(&path, xml).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
                 println!("{}", path.display());
             } else {
@@ -188,6 +204,7 @@ fn main() -> ExitCode {
         }),
         Command::Run { scenario, rest } => run_scenario(&scenario, &rest),
         Command::TestPlatforms { windows_master, write } => test_platforms(windows_master, write.as_deref()),
+        Command::PublishCheck { verify } => publish_check(verify),
         Command::Compat { out, write } => compat::run(&out.map(|o| root().join(o)).unwrap_or_else(compat::default_out), write.as_deref()),
     };
     match result {
@@ -246,6 +263,29 @@ fn test_platforms(windows_master: bool, write: Option<&std::path::Path>) -> Resu
         write_readme_section(readme, "platforms", &text)?;
     }
     Ok(())
+}
+
+/// The crates of this workspace meant for crates.io, in dependency order.
+pub const PUBLISHED: &[&str] = &["fmi2-spec", "fmi3-spec", "fmi2-export", "fmi3-export", "fmi2-import"];
+
+/// `cargo xtask publish-check [--verify]`: `cargo publish --dry-run` of [`PUBLISHED`].
+pub fn publish_check(verify: bool) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = std::process::Command::new(cargo);
+    // --allow-dirty: the check runs on working trees too (CI's clean clone has nothing to allow).
+    cmd.current_dir(root()).args(["publish", "--dry-run", "--allow-dirty"]);
+    if !verify {
+        cmd.arg("--no-verify");
+    }
+    for c in PUBLISHED {
+        cmd.args(["-p", c]);
+    }
+    let ok = cmd.status().map_err(|e| format!("cannot run cargo publish: {e}"))?.success();
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("cargo publish --dry-run of {} failed", PUBLISHED.join(", ")))
+    }
 }
 
 /// Replace the text between the README's `<!-- results:<name> -->` markers with `text`
@@ -327,10 +367,6 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 /// `cargo xtask md-draft <model>`: the modelDescription drafted from the model's Rust
 /// declarations (`fmi2_export::md::draft`).
-fn md_draft(model: &str) -> Result<String, String> {
-    md_draft_as(model, FmiVersion::V2)
-}
-
 /// The FMI version of an archive.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum FmiVersion {
@@ -353,6 +389,7 @@ pub fn md_draft_as(model: &str, version: FmiVersion) -> Result<String, String> {
         "fes_muscle" => of::<fmu_muscle::fmu::MuscleFmu>(version),
         "fes_controller" => of::<fmu_controller::fmu::ControllerFmu>(version),
         "feature_probe" => of::<feature_probe::FeatureProbe>(version),
+        "dahlquist" => of::<dahlquist::Dahlquist>(version),
         _ => return Err(format!("unknown model '{model}' (known: {})", FMUS.iter().chain(TEST_FMUS).copied().collect::<Vec<_>>().join(", "))),
     })
 }

@@ -77,6 +77,10 @@ fn package_sets(sets: &[(&[&str], &Path)], platforms: Platforms, cross_programs:
     // The worker that probes FMU libraries before the master loads them (and runs isolated
     // instances): found next to `fescycle` and the test binaries, shipped in the wheel.
     cmd.args(["-p", "fescycle-fmu-worker"]);
+    // The example FMU's C symbols are behind its `fmu` feature (off when it is a dependency).
+    if sets.iter().any(|s| s.0.contains(&"dahlquist")) {
+        cmd.args(["--features", "dahlquist/fmu"]);
+    }
     // The program that replays an FMU's reference inputs (the platform tests; tests/fmu-replay).
     cmd.args(["-p", "fmu-replay"]);
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
@@ -176,10 +180,23 @@ fn fmi3_library(fmi2_path: &str) -> String {
     parts.join("/")
 }
 
+/// Where `cargo xtask md-draft --fmi3 --write` puts a model's FMI 3.0 modelDescription: beside
+/// the FMI 2.0 file of a test FMU as `modelDescription3.xml`, `modelDescriptions/fmi3/<id>.xml`
+/// for the shipped ones (only the example's is committed; packaging drafts every one).
+pub fn fmi3_model_description_path(id: &str) -> PathBuf {
+    if TEST_FMUS.contains(&id) {
+        model_description_path(id).with_file_name("modelDescription3.xml")
+    } else {
+        root().join("modelDescriptions").join("fmi3").join(format!("{id}.xml"))
+    }
+}
+
 /// The committed modelDescription of a model: `modelDescriptions/<id>.xml` for the shipped
 /// FMUs, `tests/<crate>/modelDescription.xml` for the test FMUs.
 pub fn model_description_path(id: &str) -> PathBuf {
-    if TEST_FMUS.contains(&id) {
+    if id == "dahlquist" {
+        root().join("examples").join(id).join("modelDescription.xml")
+    } else if TEST_FMUS.contains(&id) {
         root().join("tests").join(id.replace('_', "-")).join("modelDescription.xml")
     } else {
         root().join("modelDescriptions").join(format!("{id}.xml"))

@@ -24,13 +24,15 @@
 //!    line's, the Dask driver and the pymoo problem on a 2-worker LocalCluster, the Gymnasium
 //!    environments, the typed stubs, every Python block of the READMEs).
 //!
-//! 8. the platform tests (module `platforms`), beside step 3: every FMU carries linux64, win64
+//! 8. `cargo publish --dry-run --no-verify` of the FMI crates (`cargo xtask publish-check`;
+//!    `.ci/run` runs it with the verifying build);
+//! 9. the platform tests (module `platforms`), beside step 3: every FMU carries linux64, win64
 //!    and aarch64-linux binaries, and replayed over its reference inputs by `fmu-replay`
 //!    natively, under Wine and under QEMU, gives every output equal to its `_ref.csv` bit for
 //!    bit (Wine and QEMU are installed first when missing).
 //!
 //! With `--no-python` steps 4, 6 and 7 are left out and step 5 runs on its own; with
-//! `--native-only` the FMUs carry linux64 binaries only and step 8 is left out (said so).
+//! `--native-only` the FMUs carry linux64 binaries only and step 9 is left out (said so).
 //!
 //! Every step runs even when an earlier one fails; the exit code is non-zero if any failed.
 
@@ -139,6 +141,11 @@ pub fn run(python_tests: bool, platforms: Platforms) -> Result<(), String> {
         .env("FES_FMU_DIR", &fmu_dir).env("FES_TEST_FMU_DIR", &test_fmu_dir);
     if !step("cargo test --release --workspace --exclude conformance", &mut test) {
         failures.push("cargo test");
+    }
+    eprintln!("==> cargo publish --dry-run --no-verify of the FMI crates ({})", crate::PUBLISHED.join(", "));
+    if let Err(e) = crate::publish_check(false) {
+        eprintln!("==> {e}");
+        failures.push("publish dry-run");
     }
     const PLATFORMS: &str = "platform tests: every FMU replayed natively (linux64), under Wine (win64) and QEMU (aarch64-linux)";
     eprintln!("==> {PLATFORMS}");
