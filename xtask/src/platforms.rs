@@ -388,7 +388,8 @@ fn megabytes(bytes: u64) -> String {
     format!("{:.2} MB", bytes as f64 / 1e6)
 }
 
-/// The platform tests: every FMU in `fmu_dir` has a library for each platform; replayed over
+/// The platform tests: every FMU in `fmu_dir`, and its FMI 3.0 archive beside it
+/// ([`crate::package::fmi3_dir`]), has a library for each platform; replayed over
 /// its reference inputs (`modelDescriptions/<id>_in.csv`) on each platform (natively, under
 /// Wine, under QEMU), every output equals the committed `<id>_ref.csv` byte for byte; and a
 /// linux64-only FMU (`test_fmu_dir`'s feature_probe) is refused on Windows and ARM with a
@@ -398,10 +399,22 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
     let mut out = Outcome::new();
     // Per FMU: archive size, and per platform the library's size and the replay's verdict.
     let mut cells: Vec<(u64, Vec<(u64, String)>)> = Vec::new();
-    for id in crate::FMUS {
-        let fmu = fmu_dir.join(format!("{id}.fmu"));
+    // The FMI 2.0 archives, then the FMI 3.0 ones (the same libraries in the FMI 3.0 folders).
+    let fmu3_dir = crate::package::fmi3_dir(fmu_dir);
+    let archives: Vec<(&str, &Path, &str)> = [("2.0", fmu_dir), ("3.0", fmu3_dir.as_path())]
+        .into_iter()
+        .flat_map(|(v, d)| crate::FMUS.iter().map(move |id| (v, d, *id)))
+        .collect();
+    // `binaries/<folder>/<file>` with the FMI 3.0 folder name for an FMI 3.0 archive.
+    let folder = |v: &str, lib: String| match (v, lib.split('/').collect::<Vec<_>>().as_slice()) {
+        ("3.0", [top, platform, file]) => format!("{top}/{}/{file}", fmi3_folder(platform)),
+        _ => lib.clone(),
+    };
+    for &(v, dir, id) in &archives {
+        let fmu = dir.join(format!("{id}.fmu"));
         let entries = zip_entries(&fmu)?;
-        let wanted: Vec<String> = std::iter::once(native_fmu_library(id)).chain(CROSS.iter().map(|c| c.fmu_library(id))).collect();
+        let wanted: Vec<String> =
+            std::iter::once(native_fmu_library(id)).chain(CROSS.iter().map(|c| c.fmu_library(id))).map(|l| folder(v, l)).collect();
         let sizes: Vec<Option<u64>> = wanted.iter().map(|w| entries.iter().find(|e| &e.0 == w).map(|e| e.1)).collect();
         let missing: Vec<&str> = wanted.iter().zip(&sizes).filter(|(_, s)| s.is_none()).map(|(w, _)| w.as_str()).collect();
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
@@ -415,12 +428,12 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
     for (p, r) in runners.iter().enumerate() {
         let dir = target_dir().join("platform-test").join(r.platform);
         std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        for (i, id) in crate::FMUS.iter().enumerate() {
+        for (i, &(v, fmus, id)) in archives.iter().enumerate() {
             let (fmu, inputs, reference, result) =
-                (fmu_dir.join(format!("{id}.fmu")), md.join(format!("{id}_in.csv")), md.join(format!("{id}_ref.csv")), dir.join(format!("{id}_out.csv")));
+                (fmus.join(format!("{id}.fmu")), md.join(format!("{id}_in.csv")), md.join(format!("{id}_ref.csv")), dir.join(format!("{id}_{v}_out.csv")));
             let _ = std::fs::remove_file(&result);
             let run = (r.command)()?.args([(r.path)(&fmu), (r.path)(&inputs), (r.path)(&result)]).output();
-            let what = format!("{id} on {}", r.platform);
+            let what = format!("{id} (FMI {v}) on {}", r.platform);
             let verdict = match run {
                 Ok(o) if o.status.success() => {
                     let got = std::fs::read_to_string(&result).unwrap_or_default();
@@ -463,9 +476,9 @@ pub fn replay_tests(fmu_dir: &Path, test_fmu_dir: &Path) -> Result<Outcome, Stri
         wine = version_of(&wine().unwrap_or_default(), "Wine"),
         qemu = version_of(Path::new("qemu-aarch64"), "QEMU"),
     ));
-    for (id, (size, libs)) in crate::FMUS.iter().zip(&cells) {
+    for (&(v, _, id), (size, libs)) in archives.iter().zip(&cells) {
         let libs: Vec<String> = libs.iter().map(|(b, v)| format!("{}, {v}", megabytes(*b))).collect();
-        out.markdown.push_str(&format!("| `{id}` | {} | {} |\n", megabytes(*size), libs.join(" | ")));
+        out.markdown.push_str(&format!("| `{id}` (FMI {v}) | {} | {} |\n", megabytes(*size), libs.join(" | ")));
     }
     Ok(out)
 }
