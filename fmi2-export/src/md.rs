@@ -279,6 +279,14 @@ fn write_modes(s: &mut String, vars: &[Variable]) {
     }
     let _ = writeln!(s, "  <VendorAnnotations>");
     let _ = writeln!(s, "    <Tool name=\"{TOOL}\">");
+    write_modes_element(s, vars);
+    let _ = writeln!(s, "    </Tool>");
+    let _ = writeln!(s, "  </VendorAnnotations>");
+}
+
+/// The `<Modes>` element of the `fescycle` annotation (FMI 2.0's `<Tool>` and FMI 3.0's
+/// `<Annotation>` hold the same one), at the indentation both use.
+pub fn write_modes_element(s: &mut String, vars: &[Variable]) {
     let _ = writeln!(s, "      <Modes>");
     for v in mode_variables(vars) {
         let _ = writeln!(s, "        <Variable name=\"{}\">", xml_escape(v.name));
@@ -286,8 +294,6 @@ fn write_modes(s: &mut String, vars: &[Variable]) {
         let _ = writeln!(s, "        </Variable>");
     }
     let _ = writeln!(s, "      </Modes>");
-    let _ = writeln!(s, "    </Tool>");
-    let _ = writeln!(s, "  </VendorAnnotations>");
 }
 
 /// The annotation's items of each mode parameter agree with the Rust table.

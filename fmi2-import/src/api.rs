@@ -49,25 +49,10 @@ impl Fmi2Api {
     /// The library must be an FMI 2.0 FMU binary: the symbols are assumed to have the C
     /// signatures of the FMI 2.0 standard.
     pub unsafe fn resolve(lib: &Library, fmu: &Path, library: &str) -> Result<Self> {
-        /// Look a symbol up as the function pointer type the field has.
-        unsafe fn get<T: Copy>(lib: &Library, name: &str) -> std::result::Result<T, libloading::Error> {
-            // SAFETY (caller): T is the standard's signature of `name`.
-            lib.get::<T>(name.as_bytes()).map(|s| *s)
-        }
         macro_rules! sym {
-            ($name:literal) => {{
-                match get(lib, concat!($name, "\0")) {
-                    Ok(f) => f,
-                    Err(e) => {
-                        return Err(Error::MissingSymbol {
-                            fmu: fmu.to_path_buf(),
-                            library: library.to_string(),
-                            symbol: $name,
-                            reason: e.to_string(),
-                        })
-                    }
-                }
-            }};
+            ($name:literal) => {
+                symbol(lib, fmu, library, $name)?
+            };
         }
         Ok(Fmi2Api {
             get_version: sym!("fmi2GetVersion"),
@@ -93,6 +78,22 @@ impl Fmi2Api {
             get_real_status: sym!("fmi2GetRealStatus"),
         })
     }
+}
+
+/// The function `name` of `lib` as the function pointer type `T`; a missing one is an
+/// [`Error::MissingSymbol`] naming it (for [`Fmi2Api::resolve`] and the FMI 3.0 one).
+///
+/// # Safety
+/// `T` must be the C signature the standard gives `name`.
+pub(crate) unsafe fn symbol<T: Copy>(lib: &Library, fmu: &Path, library: &str, name: &'static str) -> Result<T> {
+    let mut bytes = name.as_bytes().to_vec();
+    bytes.push(0);
+    lib.get::<T>(&bytes).map(|s| *s).map_err(|e| Error::MissingSymbol {
+        fmu: fmu.to_path_buf(),
+        library: library.to_string(),
+        symbol: name,
+        reason: e.to_string(),
+    })
 }
 
 /// A C string as Rust text (lossy; "" for NULL).

@@ -14,7 +14,7 @@
 use crate::ffi::{fmi3_text, time_vr};
 use fmi2_export::instance::LOG_CATEGORIES;
 use fmi2_export::md::{
-    initial_dependencies, is_initial_unknown, mode_variables, start_text, write_items,
+    initial_dependencies, is_initial_unknown, mode_variables, start_text, write_items, write_modes_element,
     write_unit_definitions, xml_escape, TOOL,
 };
 use fmi2_export::variables::{Causality, VarType, Variable};
@@ -194,13 +194,7 @@ fn write_modes(s: &mut String, vars: &[Variable]) {
     }
     let _ = writeln!(s, "  <Annotations>");
     let _ = writeln!(s, "    <Annotation type=\"{TOOL}\">");
-    let _ = writeln!(s, "      <Modes>");
-    for v in mode_variables(vars) {
-        let _ = writeln!(s, "        <Variable name=\"{}\">", xml_escape(v.name));
-        write_items(s, v.items, "          ");
-        let _ = writeln!(s, "        </Variable>");
-    }
-    let _ = writeln!(s, "      </Modes>");
+    write_modes_element(s, vars);
     let _ = writeln!(s, "    </Annotation>");
     let _ = writeln!(s, "  </Annotations>");
 }

@@ -55,23 +55,10 @@ impl Fmi3Api {
     /// The library must be an FMI 3.0 FMU binary: the symbols are assumed to have the C
     /// signatures of the FMI 3.0 standard.
     pub unsafe fn resolve(lib: &Library, fmu: &Path, library: &str) -> Result<Self> {
-        unsafe fn get<T: Copy>(lib: &Library, name: &str) -> std::result::Result<T, libloading::Error> {
-            lib.get::<T>(name.as_bytes()).map(|s| *s)
-        }
         macro_rules! sym {
-            ($name:literal) => {{
-                match get(lib, concat!($name, "\0")) {
-                    Ok(f) => f,
-                    Err(e) => {
-                        return Err(Error::MissingSymbol {
-                            fmu: fmu.to_path_buf(),
-                            library: library.to_string(),
-                            symbol: $name,
-                            reason: e.to_string(),
-                        })
-                    }
-                }
-            }};
+            ($name:literal) => {
+                crate::api::symbol(lib, fmu, library, $name)?
+            };
         }
         Ok(Fmi3Api {
             get_version: sym!("fmi3GetVersion"),

@@ -1,4 +1,4 @@
-//! `fmu-replay FMU INPUTS.csv [OUT.csv]`: step an FMI 2.0 Co-Simulation FMU over the inputs of
+//! `fmu-replay FMU INPUTS.csv [OUT.csv]`: step an FMI 2.0 or 3.0 Co-Simulation FMU over the inputs of
 //! a reference-input file and write every output at every communication point.
 //!
 //! The input file is the Modelica Reference-FMUs' (and FMPy's) `<model>_in.csv`: a header
@@ -12,7 +12,8 @@
 //! round-trip form (`{:e}`), so two runs compare byte for byte.
 //!
 //! It loads the FMU through `fmi2-import` for the platform it was built for
-//! (`binaries/linux64`, `binaries/win64`, `binaries/aarch64-linux`): `cargo xtask test` runs
+//! (`binaries/linux64`, `binaries/win64`, `binaries/aarch64-linux`; FMI 3.0: `x86_64-linux`,
+//! `x86_64-windows`, `aarch64-linux`): `cargo xtask test` runs
 //! it natively, the win64 build under Wine and the aarch64 build under QEMU, and compares
 //! each with the committed `<model>_ref.csv` (see xtask/src/platforms.rs).
 
