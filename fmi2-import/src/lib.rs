@@ -1,21 +1,23 @@
-//! An FMI 2.0 Co-Simulation importer: everything a Rust program needs to load `.fmu` files
+//! An FMI 2.0 and FMI 3.0 Co-Simulation importer: everything a Rust program needs to load `.fmu` files
 //! and drive their instances, with no C toolchain or libclang (the C API is declared by hand
 //! from the standard's headers, see [`fmi2_spec::c`] and [`fmi2_spec::functions`]).
 //!
 //! ```no_run
 //! use fmi2_import::{Fmu, Slave};
-//! let fmu = Fmu::open("target/fmu/fes_bike.fmu".as_ref())?;           // unzip, parse, dlopen
-//! let speed = fmu.info().find("crank_speed").expect("declared").vr;   // names -> value references
-//! let mut bike = fmu.instantiate("bike")?;                            // fmi2Instantiate
-//! bike.setup_experiment(0.0, Some(1.0))?;
-//! bike.enter_initialization_mode()?;
-//! bike.exit_initialization_mode()?;
-//! let mut w = [0.0];
-//! for k in 0..200 {
-//!     bike.do_step(k as f64 * 0.005, 0.005)?;                         // fmi2DoStep
-//!     bike.get_real(&[speed], &mut w)?;
+//! // FMI 2.0 or 3.0: the version is read from the modelDescription.
+//! let fmu = Fmu::open("dahlquist.fmu".as_ref())?;                     // unzip, parse, probe, dlopen
+//! let (k, x) = (fmu.info().find("k").unwrap().vr, fmu.info().find("x").unwrap().vr); // names -> vrs
+//! let mut s = fmu.instantiate("d")?;                                  // fmi2Instantiate / fmi3InstantiateCoSimulation
+//! s.setup_experiment(0.0, Some(1.0))?;
+//! s.set_real(&[k], &[2.0])?;
+//! s.enter_initialization_mode()?;
+//! s.exit_initialization_mode()?;
+//! let mut y = [0.0];
+//! for n in 0..100 {
+//!     s.do_step(n as f64 * 0.01, 0.01)?;                              // fmi2DoStep / fmi3DoStep
+//!     s.get_real(&[x], &mut y)?;
 //! }
-//! bike.terminate()?;
+//! s.terminate()?;
 //! # Ok::<(), fmi2_import::Error>(())
 //! ```
 //!

@@ -61,7 +61,7 @@ BLOCKS = [(p, *b) for p in READMES for b in python_blocks(p)]
 def test_the_readmes_have_their_python_blocks():
     # every block of both files is a case below (a change in the fences would lose them)
     counts = {p.name if p.parent == REPO else "python/README.md": len(python_blocks(p)) for p in READMES}
-    assert counts == {"README.md": 9, "python/README.md": 1}, counts
+    assert counts == {"README.md": 10, "python/README.md": 1}, counts
 
 
 SLURM_BIN = {
