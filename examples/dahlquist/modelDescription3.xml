@@ -13,7 +13,7 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
   <ModelVariables>
     <Float64 name="time" valueReference="3" causality="independent" variability="continuous" description="Simulation time"/>
-    <Float64 name="k" valueReference="0" causality="parameter" variability="fixed" description="Decay rate k of dx/dt = -k x" unit="1/s" min="0" max="1000000" start="1"/>
+    <Float64 name="k" valueReference="0" causality="parameter" variability="fixed" description="Decay rate k of dx/dt = -k x" start="1" unit="1/s" min="0" max="1000000"/>
     <Float64 name="u" valueReference="2" causality="input" variability="continuous" description="Forcing u of dx/dt = -k x + u, held over each step" start="0"/>
     <Float64 name="x" valueReference="1" causality="output" variability="continuous" initial="exact" description="The state x, x(0) its start value (settable before initialisation)" start="1"/>
   </ModelVariables>

@@ -115,25 +115,7 @@ pub fn draft_xml<M: Model>(description: &str) -> String {
             v.variability.xml_name(),
             xml_escape(v.description)
         );
-        let mut attrs = String::new();
-        if !v.declared_type.is_empty() {
-            let _ = write!(attrs, " declaredType=\"{}\"", xml_escape(v.declared_type));
-        }
-        if let Some(t) = start_text(&v.start) {
-            let _ = write!(attrs, " start=\"{}\"", xml_escape(&t));
-        }
-        if !v.unit.is_empty() && v.declared_type.is_empty() {
-            let _ = write!(attrs, " unit=\"{}\"", xml_escape(v.unit));
-        }
-        if !v.display_unit.is_empty() {
-            let _ = write!(attrs, " displayUnit=\"{}\"", xml_escape(v.display_unit));
-        }
-        if v.min.is_finite() {
-            let _ = write!(attrs, " min=\"{}\"", v.min);
-        }
-        if v.max.is_finite() {
-            let _ = write!(attrs, " max=\"{}\"", v.max);
-        }
+        let attrs = type_attributes(v, true);
         let element = if v.enumeration { "Enumeration" } else { v.ty.xml_name() };
         let _ = writeln!(s, "      <{element}{attrs}/>");
         let _ = writeln!(s, "    </ScalarVariable>");
@@ -207,6 +189,32 @@ pub fn write_unit_definitions(s: &mut String, vars: &[Variable]) {
         }
         let _ = writeln!(s, "  </UnitDefinitions>");
     }
+}
+
+/// The attributes of a variable's type, each with its leading space: `declaredType`, `start`
+/// (if `with_start`; FMI 3.0 writes a String's start as an element), `unit` (when not on the
+/// declared type), `displayUnit`, `min`, `max`; the same in FMI 2.0 and FMI 3.0.
+pub fn type_attributes(v: &Variable, with_start: bool) -> String {
+    let mut attrs = String::new();
+    if !v.declared_type.is_empty() {
+        let _ = write!(attrs, " declaredType=\"{}\"", xml_escape(v.declared_type));
+    }
+    if let Some(t) = start_text(&v.start).filter(|_| with_start) {
+        let _ = write!(attrs, " start=\"{}\"", xml_escape(&t));
+    }
+    if !v.unit.is_empty() && v.declared_type.is_empty() {
+        let _ = write!(attrs, " unit=\"{}\"", xml_escape(v.unit));
+    }
+    if !v.display_unit.is_empty() {
+        let _ = write!(attrs, " displayUnit=\"{}\"", xml_escape(v.display_unit));
+    }
+    if v.min.is_finite() {
+        let _ = write!(attrs, " min=\"{}\"", v.min);
+    }
+    if v.max.is_finite() {
+        let _ = write!(attrs, " max=\"{}\"", v.max);
+    }
+    attrs
 }
 
 fn start_matches(rust: &Start, xml: Option<&str>) -> bool {

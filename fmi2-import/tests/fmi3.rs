@@ -99,7 +99,12 @@ fn edited(name: &str, edit: impl Fn(&str) -> String) -> (tempfile::TempDir, std:
 #[test]
 fn fmi3_features_the_master_cannot_use_are_refused_naming_the_variable() {
     let cases: [(&str, Box<dyn Fn(&str) -> String>, &str); 5] = [
-        ("array.fmu", Box::new(|x: &str| x.replacen("start=\"1.8\"/>", "start=\"1.8\"><Dimension start=\"2\"/></Float64>", 1)), "an array (Float64 with 1 <Dimension>)"),
+        ("array.fmu", Box::new(|x: &str| {
+            // body_height's element, ended as an array instead of an empty element.
+            let i = x.find("<Float64 name=\"body_height\"").unwrap();
+            let j = i + x[i..].find("/>").unwrap();
+            format!("{}><Dimension start=\"2\"/></Float64>{}", &x[..j], &x[j + 2..])
+        }), "an array (Float64 with 1 <Dimension>)"),
         ("float32.fmu", Box::new(|x: &str| x.replacen("<Float64 name=\"body_height\"", "<Float32 name=\"body_height\"", 1)), "variable 'body_height' is a Float32"),
         ("clock.fmu", Box::new(|x: &str| x.replace("</ModelVariables>", "<Clock name=\"tick\" valueReference=\"4000\" causality=\"input\" variability=\"discrete\" intervalVariability=\"triggered\"/></ModelVariables>")), "variable 'tick' is a Clock"),
         ("structural.fmu", Box::new(|x: &str| x.replacen("causality=\"parameter\"", "causality=\"structuralParameter\"", 1)), "a structural parameter"),

@@ -14,7 +14,7 @@
 use crate::ffi::{fmi3_text, time_vr};
 use fmi2_export::instance::LOG_CATEGORIES;
 use fmi2_export::md::{
-    initial_dependencies, is_initial_unknown, mode_variables, start_text, write_items, write_modes_element,
+    initial_dependencies, is_initial_unknown, mode_variables, start_text, type_attributes, write_items, write_modes_element,
     write_unit_definitions, xml_escape, TOOL,
 };
 use fmi2_export::variables::{Causality, VarType, Variable};
@@ -80,47 +80,22 @@ pub fn draft<M: Model>() -> String {
         } else {
             ""
         };
-        let mut attrs = format!(
-            "name=\"{}\" valueReference=\"{}\" causality=\"{}\" variability=\"{}\"{initial} description=\"{}\"",
+        let string = v.ty == VarType::String;
+        let attrs = format!(
+            "name=\"{}\" valueReference=\"{}\" causality=\"{}\" variability=\"{}\"{initial} description=\"{}\"{}",
             xml_escape(v.name),
             v.vr,
             v.causality.xml_name(),
             v.variability.xml_name(),
-            xml_escape(v.description)
+            xml_escape(v.description),
+            type_attributes(v, !string)
         );
-        if !v.declared_type.is_empty() {
-            let _ = write!(attrs, " declaredType=\"{}\"", xml_escape(v.declared_type));
-        }
-        if !v.unit.is_empty() && v.declared_type.is_empty() {
-            let _ = write!(attrs, " unit=\"{}\"", xml_escape(v.unit));
-        }
-        if !v.display_unit.is_empty() {
-            let _ = write!(attrs, " displayUnit=\"{}\"", xml_escape(v.display_unit));
-        }
-        if v.min.is_finite() {
-            let _ = write!(attrs, " min=\"{}\"", v.min);
-        }
-        if v.max.is_finite() {
-            let _ = write!(attrs, " max=\"{}\"", v.max);
-        }
-        let start = start_text(&v.start);
-        match (v.ty, start) {
-            (VarType::String, Some(t)) => {
-                let _ = writeln!(
-                    s,
-                    "    <String {attrs}><Start value=\"{}\"/></String>",
-                    xml_escape(&t)
-                );
+        // FMI 3.0 writes a String's start as a <Start> element.
+        match start_text(&v.start).filter(|_| string) {
+            Some(t) => {
+                let _ = writeln!(s, "    <String {attrs}><Start value=\"{}\"/></String>", xml_escape(&t));
             }
-            (_, Some(t)) => {
-                let _ = writeln!(
-                    s,
-                    "    <{} {attrs} start=\"{}\"/>",
-                    element(v),
-                    xml_escape(&t)
-                );
-            }
-            (_, None) => {
+            None => {
                 let _ = writeln!(s, "    <{} {attrs}/>", element(v));
             }
         }
